@@ -1,0 +1,1 @@
+"""abilities package."""
