@@ -1,0 +1,117 @@
+"""The cell description: robots, their mounted tools, jigs, screw feeders, the table.
+
+All poses are in the cell frame [m] (z up, origin on the floor unless stated); joint values
+in [rad].
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from fcm.base import FCMModel, Identifier, Vector3
+from fcm.pose import Pose
+
+UR5E_JOINT_LIMITS: tuple[tuple[float, float], ...] = tuple((-2 * math.pi, 2 * math.pi) for _ in range(6))
+"""UR5e joint position limits [rad] (Universal Robots UR5e technical specification: ±360° on all joints)."""
+
+
+class Tool(FCMModel):
+    """A tool instance mounted on a robot flange; `tcp` is the TCP pose in the flange frame [m]."""
+
+    id: Identifier
+    model: str
+    kind: Literal["gripper", "screwdriver"]
+    tcp: Pose = Field(default_factory=Pose)
+    mass: float = Field(0.0, ge=0, description="[kg]")
+    mesh: str | None = Field(None, description="visual/collision mesh, relative to the cell file")
+
+
+class Robot(FCMModel):
+    """A robot arm at `base` in the cell frame, with the tool it carries."""
+
+    id: Identifier
+    model: str = "ur5e"
+    base: Pose
+    tool: Identifier | None = Field(None, description="id of the mounted tool")
+    joint_limits: list[tuple[float, float]] = Field(default_factory=lambda: [tuple(x) for x in UR5E_JOINT_LIMITS])
+    home: list[float] = Field(default_factory=lambda: [0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
+
+    @model_validator(mode="after")
+    def _home_in_limits(self) -> Robot:
+        if len(self.home) != len(self.joint_limits):
+            raise ValueError(f"home has {len(self.home)} joint values but joint_limits has {len(self.joint_limits)}")
+        for i, (q, (lo, hi)) in enumerate(zip(self.home, self.joint_limits, strict=True)):
+            if lo > hi:
+                raise ValueError(f"joint_limits[{i}]: lower {lo} is above upper {hi}")
+            if not lo <= q <= hi:
+                raise ValueError(f"home[{i}] = {q} rad is outside joint_limits[{i}] = [{lo}, {hi}]")
+        return self
+
+
+class CellJig(FCMModel):
+    """A jig instance on the table. `role` is 'input' (parts are unloaded into it) or
+    'assembly' (the assembly is built on it)."""
+
+    id: Identifier
+    model: str
+    pose: Pose
+    role: Literal["input", "assembly"] = "input"
+
+
+class CellScrewFeeder(FCMModel):
+    """A screw feeder instance; `pose` is the screw pick-up point, +z pointing down into it."""
+
+    id: Identifier
+    model: str
+    pose: Pose
+
+
+class Table(FCMModel):
+    """A box table: `pose` is the centre of its top face; `size` [m] (x, y, thickness)."""
+
+    pose: Pose = Field(default_factory=Pose)
+    size: Vector3 = (1.2, 0.8, 0.05)
+
+
+class Workspace(FCMModel):
+    """Axis-aligned bounds of the cell [m]."""
+
+    min: Vector3 = (-2.0, -2.0, 0.0)
+    max: Vector3 = (2.0, 2.0, 2.0)
+
+
+class Cell(FCMModel):
+    """One robotic cell."""
+
+    kind: Literal["cell"] = "cell"
+    name: str
+    robots: list[Robot]
+    tools: list[Tool] = Field(default_factory=list)
+    jigs: list[CellJig] = Field(default_factory=list)
+    screw_feeders: list[CellScrewFeeder] = Field(default_factory=list)
+    table: Table = Field(default_factory=Table)
+    workspace: Workspace = Field(default_factory=Workspace)
+
+    def robot(self, robot_id: str) -> Robot:
+        for r in self.robots:
+            if r.id == robot_id:
+                return r
+        raise KeyError(f"robot '{robot_id}' does not exist; available: {', '.join(r.id for r in self.robots)}")
+
+    def tool(self, tool_id: str) -> Tool:
+        for t in self.tools:
+            if t.id == tool_id:
+                return t
+        raise KeyError(f"tool '{tool_id}' does not exist; available: {', '.join(t.id for t in self.tools)}")
+
+    def jig(self, jig_id: str) -> CellJig:
+        for j in self.jigs:
+            if j.id == jig_id:
+                return j
+        raise KeyError(f"jig '{jig_id}' does not exist; available: {', '.join(j.id for j in self.jigs)}")
+
+    def robot_with_tool(self, tool_id: str) -> Robot | None:
+        return next((r for r in self.robots if r.tool == tool_id), None)

@@ -1,0 +1,212 @@
+"""Loading FCM files with precise errors: file, JSON path, what was expected.
+
+Every loader raises `FCMError` for bad input; CLIs print `str(err)` and exit with code 2.
+"""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any, TypeVar
+
+from pydantic import ValidationError
+
+from fcm.base import FCMModel
+from fcm.bop import BOP
+from fcm.cell import Cell
+from fcm.design import Design
+from fcm.errors import FCMError, json_path
+from fcm.mesh import MeshLoadError, extent, load_mesh, mesh_path
+from fcm.recipe import RecipeBook
+from fcm.report import RunReport
+from fcm.sequence import AssemblySequence
+from fcm.tooling import ToolingDatabase
+
+M = TypeVar("M", bound=FCMModel)
+
+MAX_PART_SIZE_M = 10.0
+"""A part larger than this [m] (or placed further away) means the units are wrong."""
+
+
+def read_json(path: str | Path) -> Any:
+    """Parse a JSON file; unreadable files and syntax errors become `FCMError`."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FCMError(p, "", "file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise FCMError(p, "", f"cannot read file: {exc}") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise FCMError(p, f"line {exc.lineno} column {exc.colno}", f"invalid JSON: {exc.msg}") from None
+
+
+def _describe(err: dict[str, Any]) -> str:
+    msg = str(err["msg"])
+    msg = msg.removeprefix("Value error, ")
+    if err["type"] == "missing":
+        return "required field is missing"
+    if err["type"] == "extra_forbidden":
+        return "unknown field (not part of the schema)"
+    if "input" in err and err["type"] not in ("value_error",) and not isinstance(err["input"], dict | list):
+        return f"{msg} (got {json.dumps(err['input'])[:60]})"
+    return msg
+
+
+def validate(path: str | Path, data: Any, cls: type[M]) -> M:
+    """Validate parsed JSON against an FCM model; the first error names its JSON path."""
+    try:
+        obj = cls.model_validate(data)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        raise FCMError(path, json_path(tuple(first["loc"])), _describe(dict(first))) from None
+    obj._source = Path(path).resolve()
+    return obj
+
+
+def load_model(path: str | Path, cls: type[M]) -> M:
+    return validate(path, read_json(path), cls)
+
+
+def _unique(path: Path, items: Iterable[tuple[str, str]], what: str) -> None:
+    """items: (json path, id) pairs; the second occurrence of an id is an error."""
+    seen: dict[str, str] = {}
+    for place, ident in items:
+        if ident in seen:
+            raise FCMError(path, place, f"duplicate {what} '{ident}' (first at {seen[ident]})")
+        seen[ident] = place
+
+
+def load_design(path: str | Path, check_meshes: bool = True) -> Design:
+    """Load and check a design: unique ids, known parts and joints, meshes that load, units."""
+    p = Path(path)
+    design = load_model(p, Design)
+    _unique(p, ((f"parts[{i}].id", x.id) for i, x in enumerate(design.parts)), "part id")
+    _unique(p, ((f"joints[{i}].id", x.id) for i, x in enumerate(design.joints)), "joint id")
+    _unique(p, ((f"fasteners[{i}].id", x.id) for i, x in enumerate(design.fasteners)), "fastener id")
+    if not design.parts:
+        raise FCMError(p, "parts", "a design needs at least one part")
+    part_ids = [x.id for x in design.parts]
+    for i, j in enumerate(design.joints):
+        for k, pid in enumerate(j.parts):
+            if pid not in part_ids:
+                raise FCMError(p, f"joints[{i}].parts[{k}]", f"unknown part '{pid}'; parts are: {', '.join(part_ids)}")
+    joint_ids = [j.id for j in design.joints]
+    for i, f in enumerate(design.fasteners):
+        if f.joint not in joint_ids:
+            known = ", ".join(joint_ids) or "none"
+            raise FCMError(p, f"fasteners[{i}].joint", f"unknown joint '{f.joint}'; joints are: {known}")
+    scale = design.unit_scale
+    for i, part in enumerate(design.parts):
+        far = max(abs(c) for c in part.pose.position)
+        if far > MAX_PART_SIZE_M:
+            raise FCMError(p, f"parts[{i}].pose.position", f"part '{part.id}' is {far:g} m from the origin; poses are in metres (a design in mm?)")
+        if not check_meshes:
+            continue
+        mp = mesh_path(p, part)
+        if not mp.is_file():
+            raise FCMError(p, f"parts[{i}].mesh", f"file '{part.mesh}' not found")
+        try:
+            mesh = load_mesh(mp, 1.0)
+        except MeshLoadError as exc:
+            raise FCMError(p, f"parts[{i}].mesh", f"file '{part.mesh}': {exc}") from None
+        size = extent(mesh) * scale
+        if size > MAX_PART_SIZE_M:
+            raise FCMError(p, f"parts[{i}].mesh", f"part '{part.id}' is {size:g} m across with units '{design.units}'; "
+                           f"parts over {MAX_PART_SIZE_M:g} m mean the units are wrong (is the mesh in mm? set \"units\": \"mm\")")
+    if design.recipes is not None:
+        rp = (p.parent / design.recipes)
+        if not rp.is_file():
+            raise FCMError(p, "recipes", f"file '{design.recipes}' not found")
+    return design
+
+
+def load_recipes(path: str | Path, design: Design | None = None) -> RecipeBook:
+    """Load a recipes file; with a design, every recipe must name a part model of it."""
+    p = Path(path)
+    book = load_model(p, RecipeBook)
+    if design is not None:
+        models = sorted({x.model_name for x in design.parts})
+        for i, r in enumerate(book.recipes):
+            if r.part_model not in models:
+                raise FCMError(p, f"recipes[{i}].part_model", f"part model '{r.part_model}' is not in design '{design.name}'; its part models are: {', '.join(models)}")
+    return book
+
+
+def design_recipes(design: Design) -> RecipeBook | None:
+    """The recipes file a design names, loaded and checked against it."""
+    if design.recipes is None or design.source is None:
+        return None
+    return load_recipes(design.source.parent / design.recipes, design)
+
+
+def load_cell(path: str | Path) -> Cell:
+    """Load and check a cell: at least one robot, unique ids, mounted tools that exist."""
+    p = Path(path)
+    cell = load_model(p, Cell)
+    if not cell.robots:
+        raise FCMError(p, "robots", "a cell needs at least one robot")
+    ids = [(f"robots[{i}].id", r.id) for i, r in enumerate(cell.robots)]
+    ids += [(f"tools[{i}].id", t.id) for i, t in enumerate(cell.tools)]
+    ids += [(f"jigs[{i}].id", j.id) for i, j in enumerate(cell.jigs)]
+    ids += [(f"screw_feeders[{i}].id", f.id) for i, f in enumerate(cell.screw_feeders)]
+    _unique(p, ids, "id")
+    tool_ids = [t.id for t in cell.tools]
+    mounted = Counter(r.tool for r in cell.robots if r.tool is not None)
+    for i, r in enumerate(cell.robots):
+        if r.tool is not None and r.tool not in tool_ids:
+            raise FCMError(p, f"robots[{i}].tool", f"unknown tool '{r.tool}'; tools are: {', '.join(tool_ids) or 'none'}")
+        if r.tool is not None and mounted[r.tool] > 1:
+            raise FCMError(p, f"robots[{i}].tool", f"tool '{r.tool}' is mounted on more than one robot")
+    return cell
+
+
+def load_tooling(path: str | Path) -> ToolingDatabase:
+    """Load a tooling database in FCM JSON form; models are unique within each kind."""
+    p = Path(path)
+    db = load_model(p, ToolingDatabase)
+    for field in ("grippers", "jigs", "screwdrivers", "screw_feeders"):
+        items = getattr(db, field)
+        _unique(p, ((f"{field}[{i}].model", x.model) for i, x in enumerate(items)), f"{field[:-1].replace('_', ' ')} model")
+    return db
+
+
+def load_bop(path: str | Path) -> BOP:
+    """Load a BOP; operation ids are unique and dependencies name earlier operations."""
+    p = Path(path)
+    bop = load_model(p, BOP)
+    _unique(p, ((f"operations[{i}].id", o.id) for i, o in enumerate(bop.operations)), "operation id")
+    known: set[str] = set()
+    for i, op in enumerate(bop.operations):
+        for k, dep in enumerate(op.depends_on):
+            if dep not in known:
+                raise FCMError(p, f"operations[{i}].depends_on[{k}]", f"'{dep}' is not an earlier operation")
+        known.add(op.id)
+    return bop
+
+
+def load_sequence(path: str | Path) -> AssemblySequence:
+    return load_model(path, AssemblySequence)
+
+
+KINDS: dict[str, type[FCMModel]] = {
+    "design": Design, "recipes": RecipeBook, "tooling": ToolingDatabase, "cell": Cell,
+    "sequence": AssemblySequence, "bop": BOP, "report": RunReport,
+}
+
+
+def load_any(path: str | Path) -> FCMModel:
+    """Load any FCM file by its `kind` field."""
+    p = Path(path)
+    data = read_json(p)
+    kind = data.get("kind") if isinstance(data, dict) else None
+    loaders = {"design": load_design, "cell": load_cell, "tooling": load_tooling, "bop": load_bop}
+    if kind in loaders:
+        return loaders[kind](p)  # type: ignore[operator,no-any-return]
+    if kind not in KINDS:
+        raise FCMError(p, "kind", f"expected one of {', '.join(sorted(KINDS))}, got {json.dumps(kind)}")
+    return validate(p, data, KINDS[kind])
