@@ -1,0 +1,49 @@
+"""`aaplan`: the artefact-generation command line (sequences, plan, tooling, schema).
+
+Each subcommand lives in its own module under `planning/commands/` and exposes
+`register(subparsers)`, which adds its parser and sets `func(args) -> int` as default.
+Bad input (`FCMError`, `PlanningInputError`) prints one line and exits with code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from fcm.errors import FCMError
+from planning.errors import PlanningInputError
+
+COMMAND_MODULES = ("schema", "sequences", "plan", "tooling")
+"""Modules of `planning.commands`; one that does not exist yet is skipped."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="aaplan", description="Auto-Assembly planning: sequences, tooling and cell matching, bill of process")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in COMMAND_MODULES:
+        try:
+            module = importlib.import_module(f"planning.commands.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name == f"planning.commands.{name}":
+                continue
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except (FCMError, PlanningInputError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

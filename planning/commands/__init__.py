@@ -1,0 +1,1 @@
+"""`aaplan` subcommands, one module each (see `planning.cli`)."""
