@@ -1,0 +1,122 @@
+"""python-fcl geometry: meshes as BVH models, primitives, and the tool shapes.
+
+Meshes are loaded with trimesh (in metres after `scale`) and cached per file and scale.
+Tools: the Robotiq 2F-85 from airo-models (every collision geometry at the open finger
+position, merged into one mesh in the flange frame); a screwdriver without a mesh is a
+cylinder along the flange +z from the flange to `SCREWDRIVER_CLEARANCE` short of the TCP.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+import airo_models
+import fcl
+import numpy as np
+import pinocchio as pin
+import trimesh
+
+from fcm.cell import Cell, Tool
+
+SCREWDRIVER_RADIUS = 0.03
+"""Radius [m] of the cylinder standing in for a screwdriver without a mesh."""
+SCREWDRIVER_CLEARANCE = 0.015
+"""Length [m] short of the TCP where that cylinder ends (the bit and the screw are not modelled)."""
+
+
+@dataclass(frozen=True)
+class Shape:
+    """One fcl geometry and its placement (4x4) in the frame of the body that carries it."""
+
+    geometry: fcl.CollisionGeometry
+    local: np.ndarray
+
+
+def to_transform(m: np.ndarray) -> fcl.Transform:
+    return fcl.Transform(m[:3, :3], m[:3, 3])
+
+
+def bvh(mesh: trimesh.Trimesh) -> fcl.BVHModel:
+    """An OBBRSS BVH of a triangle mesh [m]."""
+    model = fcl.BVHModel()
+    model.beginModel(len(mesh.vertices), len(mesh.faces))
+    model.addSubModel(np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int32))
+    model.endModel()
+    return model
+
+
+@cache
+def load_mesh(path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> trimesh.Trimesh:
+    """A mesh file as one trimesh, scaled to metres; cached."""
+    m = trimesh.load(path, force="mesh")
+    if not isinstance(m, trimesh.Trimesh) or len(m.faces) == 0:
+        raise ValueError(f"{path}: not a triangle mesh")
+    m = m.copy()
+    m.apply_scale(scale)
+    return m
+
+
+@cache
+def mesh_bvh(path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> fcl.BVHModel:
+    return bvh(load_mesh(path, scale))
+
+
+@cache
+def robotiq_2f85_mesh() -> trimesh.Trimesh:
+    """The Robotiq 2F-85 collision geometry (open) in its base frame = the flange frame [m]."""
+    urdf = airo_models.get_urdf_path("robotiq_2f_85")
+    model = pin.buildModelFromUrdf(urdf)
+    geom = pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(Path(urdf).parent)])
+    data, gdata = model.createData(), pin.GeometryData(geom)
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    pin.updateGeometryPlacements(model, data, geom, gdata)
+    parts = []
+    for i, go in enumerate(geom.geometryObjects):
+        if type(go.geometry).__name__ == "Box":
+            m = trimesh.creation.box(extents=2 * np.asarray(go.geometry.halfSide))
+        else:
+            m = load_mesh(go.meshPath, tuple(float(s) for s in go.meshScale)).copy()
+        m.apply_transform(gdata.oMg[i].homogeneous)
+        parts.append(m)
+    return trimesh.util.concatenate(parts)
+
+
+def tool_shapes(cell: Cell, tool: Tool) -> list[Shape]:
+    """Collision shapes of a mounted tool, in the flange frame."""
+    if tool.mesh:
+        base = cell.source.parent if cell.source else Path.cwd()
+        return [Shape(mesh_bvh(str((base / tool.mesh).resolve())), np.eye(4))]
+    name = tool.model.lower().replace("-", "_")
+    if tool.kind == "gripper" and ("2f" in name or "robotiq" in name):
+        return [Shape(_robotiq_bvh(), np.eye(4))]
+    tcp = np.asarray(tool.tcp.position)
+    length = max(float(np.linalg.norm(tcp)) - SCREWDRIVER_CLEARANCE, 0.02)
+    axis = tcp / np.linalg.norm(tcp) if np.linalg.norm(tcp) > 1e-9 else np.array([0.0, 0.0, 1.0])
+    local = np.eye(4)
+    local[:3, :3] = _rotation_z_to(axis)
+    local[:3, 3] = axis * length / 2
+    return [Shape(fcl.Cylinder(SCREWDRIVER_RADIUS, length), local)]
+
+
+@cache
+def _robotiq_bvh() -> fcl.BVHModel:
+    return bvh(robotiq_2f85_mesh())
+
+
+def _rotation_z_to(axis: np.ndarray) -> np.ndarray:
+    """A rotation taking +z to the unit vector `axis`."""
+    z = np.array([0.0, 0.0, 1.0])
+    v = np.cross(z, axis)
+    s, c = float(np.linalg.norm(v)), float(np.dot(z, axis))
+    if s < 1e-12:
+        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    k = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]]) / s
+    ang = math.atan2(s, c)
+    return np.eye(3) + math.sin(ang) * k + (1 - math.cos(ang)) * k @ k
+
+
+def box_shape(size: tuple[float, float, float], local: np.ndarray) -> Shape:
+    return Shape(fcl.Box(*size), local)

@@ -1,0 +1,166 @@
+"""PL builtins: signatures (for the checker and the code generator) and implementations.
+
+Builtins are pure functions of PL values; none touches files, the network or the OS
+(`print` is routed by the VM to its output stream). Errors raise `BuiltinError`, which the
+VM reports as a PL runtime error at the call.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from abilities.registry import REQUIRED, AbilityParam
+from fcm.pose import Pose
+from pl_lang.types import to_str, type_name
+
+MAX_RANGE = 10_000_000
+"""The longest list `range` may build (sandbox limit)."""
+
+
+class BuiltinError(Exception):
+    """A builtin was called with values it cannot handle."""
+
+
+@dataclass(frozen=True)
+class Builtin:
+    """A builtin: parameters (checked like a proc's), `variadic` if it takes any number
+    of positional arguments, its result type and implementation."""
+
+    name: str
+    params: tuple[AbilityParam, ...]
+    result: str
+    fn: Callable[..., Any] | None
+    doc: str
+    variadic: bool = False
+
+
+def _p(name: str, typ: str = "any", default: Any = REQUIRED) -> AbilityParam:
+    return AbilityParam(name, typ, default)
+
+
+def _len(x: Any) -> int:
+    if isinstance(x, str | list | dict):
+        return len(x)
+    raise BuiltinError(f"len() takes a list, str or record, not {type_name(x)}")
+
+
+def _minmax(which: str) -> Callable[..., Any]:
+    f = min if which == "min" else max
+
+    def g(*args: Any) -> Any:
+        vals = args[0] if len(args) == 1 and isinstance(args[0], list) else list(args)
+        if not vals:
+            raise BuiltinError(f"{which}() of an empty list")
+        for v in vals:
+            if type_name(v) not in ("int", "float"):
+                raise BuiltinError(f"{which}() takes numbers, not {type_name(v)}")
+        return f(vals)
+
+    return g
+
+
+def _abs(x: Any) -> Any:
+    if type_name(x) not in ("int", "float"):
+        raise BuiltinError(f"abs() takes a number, not {type_name(x)}")
+    return abs(x)
+
+
+def _round(x: Any, digits: int = 0) -> Any:
+    if type_name(x) not in ("int", "float"):
+        raise BuiltinError(f"round() takes a number, not {type_name(x)}")
+    return round(x) if digits == 0 else round(x, digits)
+
+
+def _range(a: int, b: int | None = None, step: int = 1) -> list[int]:
+    start, stop = (0, a) if b is None else (a, b)
+    if step == 0:
+        raise BuiltinError("range() step must not be zero")
+    r = range(start, stop, step)
+    if len(r) > MAX_RANGE:
+        raise BuiltinError(f"range() of {len(r)} elements exceeds the limit of {MAX_RANGE}")
+    return list(r)
+
+
+def _int(x: Any) -> int:
+    if type_name(x) in ("int", "float"):
+        return int(x)
+    if isinstance(x, str):
+        try:
+            return int(x)
+        except ValueError:
+            raise BuiltinError(f"int() cannot convert {x!r}") from None
+    raise BuiltinError(f"int() takes a number or str, not {type_name(x)}")
+
+
+def _float(x: Any) -> float:
+    if type_name(x) in ("int", "float"):
+        return float(x)
+    if isinstance(x, str):
+        try:
+            return float(x)
+        except ValueError:
+            raise BuiltinError(f"float() cannot convert {x!r}") from None
+    raise BuiltinError(f"float() takes a number or str, not {type_name(x)}")
+
+
+def _keys(r: dict[str, Any]) -> list[str]:
+    return list(r)
+
+
+def _append(xs: list[Any], v: Any) -> list[Any]:
+    return [*xs, v]
+
+
+def _pose(x: float = 0.0, y: float = 0.0, z: float = 0.0, rx: float = 0.0, ry: float = 0.0,
+          rz: float = 0.0) -> Pose:
+    return Pose.from_xyz_rpy(x, y, z, rx, ry, rz)
+
+
+def _translate(x: float = 0.0, y: float = 0.0, z: float = 0.0) -> Pose:
+    return Pose.translation(x, y, z)
+
+
+def _rotate(rx: float = 0.0, ry: float = 0.0, rz: float = 0.0) -> Pose:
+    return Pose.from_xyz_rpy(0.0, 0.0, 0.0, rx, ry, rz)
+
+
+def _inverse(p: Pose) -> Pose:
+    return p.inverse()
+
+
+def _position(p: Pose) -> list[float]:
+    return list(p.position)
+
+
+def _rpy(p: Pose) -> list[float]:
+    return list(p.rpy())
+
+
+_N = "number"
+BUILTINS: dict[str, Builtin] = {b.name: b for b in (
+    Builtin("print", (), "none", None, "Write the values, separated by spaces, and a newline.", True),
+    Builtin("len", (_p("x"),), "int", _len, "Length of a list, str or record."),
+    Builtin("abs", (_p("x", _N),), "number", _abs, "Absolute value."),
+    Builtin("min", (), "number", _minmax("min"), "Smallest of the arguments (or of one list).", True),
+    Builtin("max", (), "number", _minmax("max"), "Largest of the arguments (or of one list).", True),
+    Builtin("round", (_p("x", _N), _p("digits", "int", 0)), "number", _round,
+            "Round to `digits` decimals (an int when digits is 0)."),
+    Builtin("range", (_p("a", "int"), _p("b", "int", None), _p("step", "int", 1)), "list", _range,
+            "range(n) = [0, ..., n-1]; range(a, b, step) like Python."),
+    Builtin("str", (_p("x"),), "str", to_str, "The text of a value, as `print` writes it."),
+    Builtin("int", (_p("x"),), "int", _int, "Integer from a number (truncating) or str."),
+    Builtin("float", (_p("x"),), "float", _float, "Float from a number or str."),
+    Builtin("keys", (_p("r", "record"),), "list", _keys, "Field names of a record, in order."),
+    Builtin("append", (_p("xs", "list"), _p("v")), "list", _append, "A new list: `xs` then `v`."),
+    Builtin("pose", tuple(_p(n, _N, 0.0) for n in ("x", "y", "z", "rx", "ry", "rz")), "pose", _pose,
+            "Pose from position [m] and extrinsic x-y-z Euler angles [rad]."),
+    Builtin("translate", tuple(_p(n, _N, 0.0) for n in ("x", "y", "z")), "pose", _translate,
+            "Pure translation [m]."),
+    Builtin("rotate", tuple(_p(n, _N, 0.0) for n in ("rx", "ry", "rz")), "pose", _rotate,
+            "Pure rotation, extrinsic x-y-z Euler angles [rad]."),
+    Builtin("inverse", (_p("p", "pose"),), "pose", _inverse, "Inverse of a pose."),
+    Builtin("position", (_p("p", "pose"),), "list", _position, "[x, y, z] of a pose [m]."),
+    Builtin("rpy", (_p("p", "pose"),), "list", _rpy, "[rx, ry, rz] of a pose [rad]."),
+)}

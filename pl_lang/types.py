@@ -1,0 +1,89 @@
+"""PL value types at run time: names, membership and the canonical text of values.
+
+PL values are plain Python values, so that they cross the ability boundary unchanged:
+int, float, bool, str, None, list, dict (records) and `fcm.pose.Pose`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from abilities.registry import PL_TYPES
+from fcm.pose import Pose
+
+__all__ = ["PL_TYPES", "is_instance", "to_str", "type_name", "value_repr"]
+
+
+def type_name(v: Any) -> str:
+    """The PL type name of a value."""
+    if v is None:
+        return "none"
+    t = type(v)
+    if t is bool:
+        return "bool"
+    if t is int:
+        return "int"
+    if t is float:
+        return "float"
+    if t is str:
+        return "str"
+    if t is list:
+        return "list"
+    if t is dict:
+        return "record"
+    if isinstance(v, Pose):
+        return "pose"
+    return "opaque"
+
+
+_ACCEPTS: dict[str, tuple[str, ...]] = {
+    "int": ("int",), "float": ("float", "int"), "number": ("float", "int"), "bool": ("bool",),
+    "str": ("str",), "none": ("none",), "list": ("list",), "record": ("record",),
+    "state": ("record",), "trajectory": ("list",), "pose": ("pose",),
+}
+
+
+def accepts(declared: str, actual: str) -> bool:
+    """Whether a value of type `actual` may be passed where `declared` is expected."""
+    if declared == "any" or actual == "opaque":
+        return True
+    return actual in _ACCEPTS.get(declared, (actual,))
+
+
+def is_instance(v: Any, declared: str) -> bool:
+    return accepts(declared, type_name(v))
+
+
+
+def _short(x: float) -> str:
+    s = f"{x:.6g}"
+    return "0" if s == "-0" else s
+
+
+def value_repr(v: Any) -> str:
+    """PL source-like text of a value: strings quoted."""
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+    return to_str(v)
+
+
+def to_str(v: Any) -> str:
+    """The text `print` and `str` give a value."""
+    if v is None:
+        return "none"
+    if v is True:
+        return "true"
+    if v is False:
+        return "false"
+    if isinstance(v, str):
+        return v
+    if isinstance(v, float):
+        return repr(v)
+    if isinstance(v, list):
+        return "[" + ", ".join(value_repr(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k}: {value_repr(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, Pose):
+        rx, ry, rz = v.rpy()
+        return "pose(" + ", ".join(_short(c) for c in (*v.position, rx, ry, rz)) + ")"
+    return str(v)
