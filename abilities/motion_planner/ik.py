@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from abilities.motion_planner.kinematics import UR5E_DH, DH, dh_fk, dh_matrix
+from abilities.motion_planner.kinematics import DH, UR5E_DH, dh_fk, dh_matrix
 
 IK_TOLERANCE = 1e-6
 """A candidate whose FK misses the target by more than this [m, rad-ish matrix norm] is dropped."""
@@ -27,7 +27,7 @@ def _clip_unit(v: float, tol: float = 1e-9) -> float | None:
 def ur_ik(flange: np.ndarray, dh: DH = UR5E_DH, q6_ref: float = 0.0) -> list[np.ndarray]:
     """All joint vectors [rad], each joint in (-pi, pi], putting the flange at `flange` (4x4, in
     UR's Base frame). At a wrist singularity (sin q5 = 0) q6 is set to `q6_ref`."""
-    d1, d4, d6 = dh.d[0], dh.d[3], dh.d[5]
+    d4, d6 = dh.d[3], dh.d[5]
     a2, a3 = dh.a[1], dh.a[2]
     p06 = flange[:3, 3]
     p05 = p06 - d6 * flange[:3, 2]
@@ -65,7 +65,6 @@ def ur_ik(flange: np.ndarray, dh: DH = UR5E_DH, q6_ref: float = 0.0) -> list[np.
                 q[q <= -math.pi] += 2 * math.pi
                 if np.abs(dh_fk(q, dh) - flange).max() <= IK_TOLERANCE and not any(np.allclose(q, o, atol=1e-9) for o in out):
                     out.append(q)
-    _ = d1
     return out
 
 

@@ -1,0 +1,207 @@
+"""`MotionPlanner`: the ability provider behind `get_cell_state`, `plan_trajectory` and the
+linear approach moves, for the sim and the UR backends alike.
+
+Targets are TCP poses in the cell frame; joint vectors are in [rad]; trajectories are sampled
+at the UR controller rate (see `trajectory.py` for the limits and their sources).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from abilities.motion_planner.cache import PlanCache, plan_key
+from abilities.motion_planner.errors import GoalInCollision, NoPlan, StartInCollision, Unreachable
+from abilities.motion_planner.ik import ik_solutions, ur_ik
+from abilities.motion_planner.joint_planner import plan_joint_path, seed_ompl
+from abilities.motion_planner.kinematics import JOINT_NAMES, UR5E_DH, RobotKinematics
+from abilities.motion_planner.state import CellState
+from abilities.motion_planner.trajectory import Trajectory, TrajectoryLimits, time_parametrize
+from abilities.motion_planner.world import CollisionWorld, WorldOptions
+from fcm.cell import Cell
+from fcm.pose import Pose
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """How the planner plans.
+
+    `planner`: an OMPL geometric planner name (RRTConnect by default). `timeout` [s] per query.
+    `resolution` [rad]: joint-space distance between collision-checked states on every motion.
+    `try_direct`: check the straight joint segment before sampling. `simplify_time` [s]: OMPL
+    path simplification budget (0 or `simplify=False` to skip). `naive_collision`: test every
+    object pair with no broad phase (the bench baseline). `linear_step` [m] and
+    `linear_angle_step` [rad]: TCP interpolation of linear moves; `linear_max_joint_step`
+    [rad]: the largest joint change allowed between two linear waypoints (continuity).
+    `seed`: OMPL's random seed (applied once per process). `cache_size`: plans kept.
+    """
+
+    planner: str = "RRTConnect"
+    timeout: float = 2.0
+    resolution: float = 0.02
+    try_direct: bool = True
+    simplify: bool = True
+    simplify_time: float = 0.02
+    naive_collision: bool = False
+    linear_step: float = 0.005
+    linear_angle_step: float = 0.05
+    linear_max_joint_step: float = 0.2
+    seed: int = 1
+    cache_size: int = 256
+    limits: TrajectoryLimits = field(default_factory=TrajectoryLimits)
+    world: WorldOptions = field(default_factory=WorldOptions)
+
+
+class MotionPlanner:
+    """Kinematics, IK, collision checking and planning for the robots of `cell`."""
+
+    def __init__(self, cell: Cell, options: PlannerOptions | None = None) -> None:
+        self.cell = cell
+        self.options = options or PlannerOptions()
+        seed_ompl(self.options.seed)
+        self.kin = {r.id: RobotKinematics(cell, r.id) for r in cell.robots}
+        self.cache = PlanCache(self.options.cache_size)
+        self.last_world: CollisionWorld | None = None
+        """The collision world of the last query (for inspection and tests)."""
+        self.last_path: np.ndarray | None = None
+        """The joint path [rad] (K x 6) of the last plan, before time parametrization."""
+
+    # -- kinematics ----------------------------------------------------------------------
+    def _robot(self, robot_id: str) -> RobotKinematics:
+        if robot_id not in self.kin:
+            raise KeyError(f"robot '{robot_id}' does not exist; available: {', '.join(self.kin)}")
+        return self.kin[robot_id]
+
+    def fk(self, robot_id: str, q: list[float]) -> Pose:
+        """TCP pose in the cell frame for joint vector `q` [rad]."""
+        return Pose.from_matrix(self._robot(robot_id).tcp_pose(np.asarray(q, dtype=float)))
+
+    def ik(self, robot_id: str, target: Pose, state: CellState | None = None) -> list[list[float]]:
+        """Joint vectors [rad] putting the TCP at `target` (cell frame): every analytic UR
+        solution inside the joint limits, each at the 2-pi representative nearest the current
+        joints (`state`, else home), closest first; with a `state`, those in collision dropped."""
+        k = self._robot(robot_id)
+        q_ref = np.asarray(state.robots[robot_id], dtype=float) if state else k.home
+        sols = ik_solutions(k.flange_target(target.matrix()), k.limits, q_ref)
+        if state is not None:
+            world = self.world(state, robot_id)
+            sols = [s for s in sols if world.is_valid(s)]
+        return [s.tolist() for s in sols]
+
+    # -- collision -----------------------------------------------------------------------
+    def world(self, state: CellState, robot_id: str) -> CollisionWorld:
+        """The collision world of `state` with `robot_id` moving."""
+        self._robot(robot_id)
+        missing = [r for r in self.kin if r not in state.robots]
+        if missing:
+            raise KeyError(f"cell state has no joints for robot(s) {', '.join(missing)}; it has: {', '.join(state.robots)}")
+        w = CollisionWorld(self.cell, self.kin, state, robot_id, self.options.world)
+        self.last_world = w
+        return w
+
+    def check_state(self, state: CellState) -> list[tuple[str, str]]:
+        """Every colliding pair of objects (names as in the collision world) in `state`."""
+        seen: set[frozenset[str]] = set()
+        out: list[tuple[str, str]] = []
+        for rid in self.kin:
+            w = self.world(state, rid)
+            for a, b in w.colliding_pairs(np.asarray(state.robots[rid], dtype=float)):
+                if frozenset((a, b)) not in seen:
+                    seen.add(frozenset((a, b)))
+                    out.append((a, b))
+        return out
+
+    def _validator(self, world: CollisionWorld) -> Callable[[np.ndarray], bool]:
+        return world.is_valid_naive if self.options.naive_collision else world.is_valid
+
+    # -- planning ------------------------------------------------------------------------
+    def _start(self, state: CellState, robot_id: str) -> tuple[np.ndarray, CollisionWorld]:
+        k = self._robot(robot_id)
+        world = self.world(state, robot_id)
+        q0 = np.asarray(state.robots[robot_id], dtype=float)
+        if not k.within_limits(q0):
+            raise StartInCollision(robot_id, ((f"{robot_id}/joints", "joint_limits"),))
+        pairs = world.colliding_pairs(q0)
+        if pairs:
+            raise StartInCollision(robot_id, tuple(pairs))
+        return q0, world
+
+    def goal_solutions(self, world: CollisionWorld, robot_id: str, target: Pose, q_ref: np.ndarray) -> list[np.ndarray]:
+        """Collision-free IK solutions for `target`, closest to `q_ref` first; raises
+        `Unreachable` with the reason (and the colliding pairs when all collide)."""
+        k = self._robot(robot_id)
+        flange = k.flange_target(target.matrix())
+        raw = ur_ik(flange, UR5E_DH, q6_ref=float(q_ref[5]))
+        if not raw:
+            wrist = flange[:3, 3] - UR5E_DH.d[5] * flange[:3, 2]
+            dist = float(np.linalg.norm(wrist - np.array([0.0, 0.0, UR5E_DH.d[0]])))
+            raise Unreachable(robot_id, target, f"no IK solution: out of reach (wrist centre {dist:.3f} m from the shoulder; "
+                              f"reach {abs(UR5E_DH.a[1]) + abs(UR5E_DH.a[2]):.3f} m)")
+        sols = ik_solutions(flange, k.limits, q_ref)
+        if not sols:
+            raise Unreachable(robot_id, target, f"all {len(raw)} IK solutions outside the joint limits")
+        free = [s for s in sols if world.is_valid(s)]
+        if not free:
+            pairs: list[tuple[str, str]] = []
+            for s in sols:
+                for p in world.colliding_pairs(s):
+                    if p not in pairs:
+                        pairs.append(p)
+            raise Unreachable(robot_id, target, f"all {len(sols)} IK solutions within limits in collision", tuple(pairs))
+        return free
+
+    def plan(self, state: CellState, robot_id: str, target: Pose) -> Trajectory:
+        """A collision-free trajectory moving `robot_id`'s TCP from its state to `target`."""
+        key = plan_key("pose", robot_id, state.robots.get(robot_id, []), (*target.position, *target.quaternion),
+                       state.world_key(robot_id), self.options)
+        hit = self.cache.get(key)
+        if hit is not None:
+            return hit
+        t0 = time.perf_counter()
+        q0, world = self._start(state, robot_id)
+        goals = self.goal_solutions(world, robot_id, target, q0)
+        traj = self._plan_to(world, robot_id, q0, goals, target, t0)
+        self.cache.put(key, traj)
+        return traj
+
+    def plan_joints(self, state: CellState, robot_id: str, q_goal: list[float]) -> Trajectory:
+        """A collision-free trajectory from `robot_id`'s state to the joint vector `q_goal` [rad]."""
+        key = plan_key("joints", robot_id, state.robots.get(robot_id, []), q_goal, state.world_key(robot_id), self.options)
+        hit = self.cache.get(key)
+        if hit is not None:
+            return hit
+        t0 = time.perf_counter()
+        q0, world = self._start(state, robot_id)
+        g = np.asarray(q_goal, dtype=float)
+        k = self._robot(robot_id)
+        if len(g) != 6 or not k.within_limits(g):
+            raise Unreachable(robot_id, self.fk(robot_id, list(g)) if len(g) == 6 else Pose(),
+                              f"goal joints {np.round(g, 3).tolist()} outside the joint limits")
+        pairs = world.colliding_pairs(g)
+        if pairs:
+            raise GoalInCollision(robot_id, tuple(float(v) for v in g), tuple(pairs))
+        traj = self._plan_to(world, robot_id, q0, [g], tuple(float(v) for v in g), t0)
+        self.cache.put(key, traj)
+        return traj
+
+    def _plan_to(self, world: CollisionWorld, robot_id: str, q0: np.ndarray, goals: list[np.ndarray],
+                 target: Pose | tuple[float, ...], t0: float) -> Trajectory:
+        o = self.options
+        res = plan_joint_path(self._validator(world), q0, goals, self._robot(robot_id).limits, o.planner,
+                              o.timeout - (time.perf_counter() - t0), o.resolution, o.simplify_time,
+                              try_direct=o.try_direct, simplify=o.simplify and o.simplify_time > 0)
+        if res.path is None:
+            raise NoPlan(robot_id, target, time.perf_counter() - t0, f"{o.planner} found no path within {o.timeout:.3f} s")
+        self.last_path = res.path
+        return time_parametrize(robot_id, JOINT_NAMES, res.path, o.limits, stop_at_waypoints=True)
+
+    def plan_linear(self, state: CellState, robot_id: str, target: Pose, step: float | None = None) -> Trajectory:
+        """A straight-line TCP move (approach, insertion, retreat) from the current TCP pose to
+        `target`; see `linear.py`."""
+        from abilities.motion_planner.linear import plan_linear
+
+        return plan_linear(self, state, robot_id, target, step if step is not None else self.options.linear_step)
+

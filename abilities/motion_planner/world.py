@@ -1,0 +1,219 @@
+"""The collision world of one planning query, built from the cell and a `CellState`.
+
+Static objects: the table, the jigs and screw feeders (boxes: the cell gives them no mesh),
+the parts where they are now, every other robot (links, tool, held parts) at its current
+joint vector, and the moving robot's fixed base. Moving objects: the moving robot's links
+(airo-models collision meshes), its tool, and the parts attached to it (rigidly to the flange,
+at the offset they have in the given state).
+
+Allowed contacts: adjacent links (and the pairs `DEFAULT_ALLOWED_LINKS` that touch at every
+configuration), a robot base and the table, a held part and its gripper, a held part and the
+jig it leaves (`held_in` while `attached_to`), and `CellState.allowed_contacts`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import combinations, pairwise
+
+import fcl
+import numpy as np
+import pinocchio as pin
+
+from abilities.motion_planner.collision import Shape, box_shape, mesh_bvh, to_transform, tool_shapes
+from abilities.motion_planner.kinematics import RobotKinematics
+from abilities.motion_planner.state import CellState
+from fcm.cell import Cell
+
+LINKS: tuple[str, ...] = ("base_link_inertia", "shoulder_link", "upper_arm_link", "forearm_link",
+                          "wrist_1_link", "wrist_2_link", "wrist_3_link")
+"""UR5e links in chain order; link i rides on joint i (0 = the fixed base)."""
+
+DEFAULT_ALLOWED_LINKS: tuple[tuple[str, str], ...] = ()
+"""Non-adjacent link pairs whose collision meshes touch at every configuration: never checked.
+Sampling 3000 random configurations of the airo-models meshes found none (every non-adjacent
+pair is free at q = 0 and at home), so the list is empty."""
+
+
+@dataclass(frozen=True)
+class WorldOptions:
+    """Sizes [m] of the stand-in boxes for jigs and screw feeders (the cell has no meshes for
+    them). A jig box lies under the jig pose (top face at it); a feeder box lies along the
+    feeder's +z (which points down into it)."""
+
+    jig_box: tuple[float, float, float] = (0.16, 0.16, 0.04)
+    feeder_box: tuple[float, float, float] = (0.08, 0.08, 0.12)
+
+
+@dataclass
+class _Moving:
+    name: str
+    obj: fcl.CollisionObject
+    joint: int
+    local: np.ndarray  # placement in the joint frame
+
+
+def _obj(shape: Shape, world: np.ndarray) -> fcl.CollisionObject:
+    return fcl.CollisionObject(shape.geometry, to_transform(world @ shape.local))
+
+
+def _pair(a: str, b: str) -> frozenset[str]:
+    return frozenset((a, b))
+
+
+class CollisionWorld:
+    """Static and moving fcl objects for planning `moving` (a robot id) from `state`."""
+
+    def __init__(self, cell: Cell, kin: dict[str, RobotKinematics], state: CellState, moving: str,
+                 options: WorldOptions | None = None) -> None:
+        opts = options or WorldOptions()
+        self.moving_robot = moving
+        self.kin = kin[moving]
+        self.static: list[tuple[str, fcl.CollisionObject]] = []
+        self.allowed: set[frozenset[str]] = {_pair(*p) for p in state.allowed_contacts}
+        t = cell.table
+        self._add_static("table", box_shape(t.size, _tz(-t.size[2] / 2)), t.pose.matrix())
+        for j in cell.jigs:
+            self._add_static(j.id, box_shape(opts.jig_box, _tz(-opts.jig_box[2] / 2)), j.pose.matrix())
+        for f in cell.screw_feeders:
+            self._add_static(f.id, box_shape(opts.feeder_box, _tz(opts.feeder_box[2] / 2)), f.pose.matrix())
+        owner = {r.id: r.id for r in cell.robots} | {r.tool: r.id for r in cell.robots if r.tool}
+        self.attached: list[str] = []
+        for p in state.parts:
+            shape = Shape(mesh_bvh(p.mesh, (p.scale,) * 3), np.eye(4))
+            if p.attached_to is not None:
+                robot = owner.get(p.attached_to)
+                if robot is None:
+                    raise KeyError(f"part '{p.id}': attached_to '{p.attached_to}' is no robot or tool; available: {', '.join(owner)}")
+                tool = cell.robot(robot).tool
+                self.allowed.add(_pair(p.id, tool or f"{robot}/wrist_3_link"))
+                if p.held_in is not None:
+                    self.allowed.add(_pair(p.id, p.held_in))
+                if robot == moving:
+                    self.attached.append(p.id)
+                    continue
+            self._add_static(p.id, shape, p.pose.matrix())
+        for r in cell.robots:
+            self.allowed.add(_pair(f"{r.id}/base_link_inertia", "table"))
+            chain = [f"{r.id}/{link}" for link in LINKS] + ([r.tool] if r.tool else [])
+            self.allowed.update(_pair(a, b) for a, b in pairwise(chain))
+            self.allowed.update(_pair(f"{r.id}/{a}", f"{r.id}/{b}") for a, b in DEFAULT_ALLOWED_LINKS)
+        # moving bodies
+        self.moving: list[_Moving] = []
+        for rid, k in kin.items():
+            q = np.asarray(state.robots[rid], dtype=float)
+            placements = k.arm.joint_placements(q)
+            f6 = np.linalg.inv(placements[6]) @ np.linalg.inv(k.base_link) @ k.flange(q)  # flange in joint-6 frame
+            bodies: list[tuple[str, Shape, int, np.ndarray]] = []
+            for lg in k.arm.links:
+                geom = fcl.Sphere(lg.radius) if lg.radius is not None else mesh_bvh(lg.mesh or "", lg.scale)
+                bodies.append((f"{rid}/{lg.link}", Shape(geom, lg.placement), lg.joint, np.eye(4)))
+            if k.tool is not None:
+                for s in tool_shapes(cell, k.tool):
+                    bodies.append((k.tool.id, s, 6, f6))
+            flange_inv = np.linalg.inv(k.flange(q))
+            for p in state.parts:
+                if p.id in self.attached and rid == moving:
+                    shape = Shape(mesh_bvh(p.mesh, (p.scale,) * 3), flange_inv @ p.pose.matrix())
+                    bodies.append((p.id, shape, 6, f6))
+            for name, shape, joint, pre in bodies:
+                if rid == moving and joint > 0:
+                    obj = fcl.CollisionObject(shape.geometry, fcl.Transform())
+                    self.moving.append(_Moving(name, obj, joint, pre @ shape.local))
+                else:
+                    self._add_static(name, Shape(shape.geometry, pre @ shape.local), k.base_link @ placements[joint])
+        # a pinocchio model whose root is the cell frame, with one frame per moving object
+        self._model = pin.Model(self.kin.arm.model)
+        self._model.jointPlacements[1] = pin.SE3(self.kin.base_link) * self._model.jointPlacements[1]
+        self._frames = [self._model.addFrame(pin.Frame(f"body_{i}", m.joint, 0, pin.SE3(m.local), pin.FrameType.OP_FRAME))
+                        for i, m in enumerate(self.moving)]
+        self._data = self._model.createData()
+        names = [m.name for m in self.moving]
+        self.self_pairs = [(a, b) for a, b in combinations(range(len(self.moving)), 2)
+                           if _pair(names[a], names[b]) not in self.allowed]
+        # one broad-phase manager per distinct set of allowed static partners
+        self._managers: list[tuple[fcl.DynamicAABBTreeCollisionManager, list[int]]] = []
+        groups: dict[frozenset[str], list[int]] = {}
+        for i, m in enumerate(self.moving):
+            excluded = frozenset(n for n, _o in self.static if _pair(m.name, n) in self.allowed)
+            groups.setdefault(excluded, []).append(i)
+        for excluded, members in groups.items():
+            mgr = fcl.DynamicAABBTreeCollisionManager()
+            objs = [o for n, o in self.static if n not in excluded]
+            if objs:
+                mgr.registerObjects(objs)
+                mgr.setup()
+                self._managers.append((mgr, members))
+        self._req = fcl.CollisionRequest()
+        self.checks = 0
+
+    def _add_static(self, name: str, shape: Shape, world: np.ndarray) -> None:
+        self.static.append((name, _obj(shape, world)))
+
+    # -- queries -------------------------------------------------------------------------
+    def set_q(self, q: np.ndarray) -> None:
+        """Place the moving robot at `q` [rad]."""
+        pin.framesForwardKinematics(self._model, self._data, q)
+        omf = self._data.oMf
+        for m, f in zip(self.moving, self._frames, strict=True):
+            placement = omf[f]
+            m.obj.setRotation(placement.rotation)
+            m.obj.setTranslation(placement.translation)
+
+    def is_valid(self, q: np.ndarray) -> bool:
+        """True when the moving robot at `q` [rad] touches nothing it may not (broad phase
+        per allowed-partner group, narrow phase on overlapping boxes, first hit stops)."""
+        self.checks += 1
+        self.set_q(q)
+        req = self._req
+        for a, b in self.self_pairs:
+            if fcl.collide(self.moving[a].obj, self.moving[b].obj, req, fcl.CollisionResult()):
+                return False
+        hit = [False]
+
+        def narrow(o1: fcl.CollisionObject, o2: fcl.CollisionObject, _d: object) -> bool:
+            if fcl.collide(o1, o2, req, fcl.CollisionResult()):
+                hit[0] = True
+                return True
+            return False
+
+        for mgr, members in self._managers:
+            for i in members:
+                mgr.collide(self.moving[i].obj, None, narrow)
+                if hit[0]:
+                    return False
+        return True
+
+    def is_valid_naive(self, q: np.ndarray) -> bool:
+        """The same answer as `is_valid`, by testing every moving object against every static
+        object and every moving pair with no broad phase (the baseline of bench/planning.py)."""
+        self.checks += 1
+        self.set_q(q)
+        return not self.colliding_pairs(q, first=True, place=False)
+
+    def colliding_pairs(self, q: np.ndarray, first: bool = False, place: bool = True) -> list[tuple[str, str]]:
+        """Every colliding (moving, other) pair not allowed, by name, at `q` [rad]."""
+        if place:
+            self.set_q(q)
+        req, out = self._req, []
+        for a, b in self.self_pairs:
+            if fcl.collide(self.moving[a].obj, self.moving[b].obj, req, fcl.CollisionResult()):
+                out.append((self.moving[a].name, self.moving[b].name))
+                if first:
+                    return out
+        for m in self.moving:
+            for name, o in self.static:
+                if _pair(m.name, name) in self.allowed:
+                    continue
+                if fcl.collide(m.obj, o, req, fcl.CollisionResult()):
+                    out.append((m.name, name))
+                    if first:
+                        return out
+        return out
+
+
+def _tz(z: float) -> np.ndarray:
+    m = np.eye(4)
+    m[2, 3] = z
+    return m
+
