@@ -1,0 +1,73 @@
+"""Hooks for stepping and breakpoints, at steps and at source lines.
+
+A `Hooks` object is given to `Machine`; its methods are called at step boundaries and
+(only if `wants_lines` is true) before each new source line a task executes. Returning
+`Action.PAUSE` makes `Machine.run()` return with status "paused"; calling `run()` again
+resumes exactly where it stopped. Line hooks make the machine run one instruction per
+slice, so they cost nothing when unused.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+
+from pl_lang.ast import Span
+
+
+class Action(Enum):
+    CONTINUE = "continue"
+    PAUSE = "pause"
+
+
+@dataclass(frozen=True)
+class StepEvent:
+    """A step boundary: `kind` is "begin", "completed", "failed" or "cancelled"."""
+
+    kind: str
+    name: str
+    task: int
+    branch: str
+    time: float
+    error: str | None = None
+
+
+class Hooks:
+    """Base class: override what you need; the defaults do nothing."""
+
+    wants_lines: bool = False
+
+    def on_step(self, event: StepEvent) -> Action:
+        return Action.CONTINUE
+
+    def on_line(self, task: int, span: Span) -> Action:
+        return Action.CONTINUE
+
+
+@dataclass
+class Breakpoints(Hooks):
+    """Pause before steps named in `steps` begin and before lines `(file, line)` in `lines`.
+
+    `events` logs every step event; `hits` every breakpoint hit."""
+
+    steps: set[str] = field(default_factory=set)
+    lines: set[tuple[str, int]] = field(default_factory=set)
+    events: list[StepEvent] = field(default_factory=list)
+    hits: list[str] = field(default_factory=list)
+
+    @property
+    def wants_lines(self) -> bool:  # type: ignore[override]
+        return bool(self.lines)
+
+    def on_step(self, event: StepEvent) -> Action:
+        self.events.append(event)
+        if event.kind == "begin" and event.name in self.steps:
+            self.hits.append(f"step {event.name}")
+            return Action.PAUSE
+        return Action.CONTINUE
+
+    def on_line(self, task: int, span: Span) -> Action:
+        if (span.file, span.line) in self.lines or ("*", span.line) in self.lines:
+            self.hits.append(f"line {span.line}")
+            return Action.PAUSE
+        return Action.CONTINUE

@@ -1,0 +1,517 @@
+"""The PL virtual machine: the interpreter loop, error unwinding and the run loop.
+
+`Machine(exe, backend).run()` executes a compiled program. The interpreter loop (`_exec`)
+runs one task for a slice of instructions; the run loop picks ready tasks round-robin
+and, when none is ready, waits for the backend's next completion. Runaway programs are
+stopped by an instruction budget and a recursion limit.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections import deque
+from dataclasses import dataclass
+from typing import Any, TextIO
+
+from pl_lang.errors import PLAbilityError, PLRuntimeError, TraceEntry
+from pl_lang.types import accepts, is_instance, to_str, type_name
+from vm.backend import AbilityCall, Backend, Completion
+from vm.bytecode import Executable, Op
+from vm.hooks import Action, Hooks, StepEvent
+from vm.scheduler import STEP, TRY, Block, Frame, StepRecord, Task, TaskState
+from vm.values import error_record, failure, get_field, index_failure
+
+DEFAULT_MAX_INSTRUCTIONS = 50_000_000
+DEFAULT_MAX_DEPTH = 200
+SLICE = 20_000
+
+_UNSET: Any = type("Unset", (), {"__repr__": lambda self: "<unset>"})()
+_DONE: Any = object()
+# results of _exec
+_SLICE_END, _SUSPEND, _FINISH, _PAUSE = 0, 1, 2, 3
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """Outcome of `Machine.run`: status "completed", "failed" or "paused"."""
+
+    status: str
+    steps: tuple[StepRecord, ...]
+    error: PLRuntimeError | None
+    instructions: int
+    time: float
+
+
+class Machine:
+    """Executes an `Executable` against a `Backend`; `print` writes to `out`."""
+
+    def __init__(self, exe: Executable, backend: Backend, *, out: TextIO | None = None,
+                 max_instructions: int = DEFAULT_MAX_INSTRUCTIONS, max_depth: int = DEFAULT_MAX_DEPTH,
+                 hooks: Hooks | None = None) -> None:
+        self.exe = exe
+        self.backend = backend
+        self.out = out if out is not None else sys.stdout
+        self.max_instructions = max_instructions
+        self.max_depth = max_depth
+        self.hooks = hooks
+        self.globals: list[Any] = [_UNSET] * len(exe.globals)
+        self.steps: list[StepRecord] = []
+        self.executed = 0
+        self._next_task = 1
+        self._next_call = 1
+        main = exe.main
+        self.root = Task(0, [Frame(main, [None] * main.nlocals, 0)])
+        self.ready: deque[Task] = deque([self.root])
+        self.waiting: dict[int, Task] = {}
+        self.error: PLRuntimeError | None = None
+        self.finished = False
+
+    # -- the run loop -----------------------------------------------------------------
+    def run(self) -> RunResult:
+        """Run until the program completes, fails or a hook pauses it."""
+        hooks = self.hooks
+        lines = hooks is not None and hooks.wants_lines
+        while not self.finished:
+            if self.ready:
+                task = self.ready.popleft()
+                if lines and hooks is not None and self._line_hook(task, hooks):
+                    self.ready.appendleft(task)
+                    return self._result("paused")
+                limit = 1 if lines else min(SLICE, self.max_instructions - self.executed + 1)
+                if self._step_task(task, limit) == _PAUSE:
+                    return self._result("paused")
+            elif self.waiting:
+                self._deliver(self.backend.wait_next())
+            else:
+                break
+        return self._result("failed" if self.error is not None else "completed")
+
+    def _result(self, status: str) -> RunResult:
+        return RunResult(status, tuple(self.steps), self.error, self.executed, self.backend.now())
+
+    def _line_hook(self, task: Task, hooks: Hooks) -> bool:
+        frame = task.frames[-1]
+        span = frame.code.spans[frame.pc]
+        key = (span.file, span.line)
+        if key == task.last_line:
+            return False
+        task.last_line = key
+        return hooks.on_line(task.id, span) is Action.PAUSE
+
+    def _step_task(self, task: Task, limit: int) -> int:
+        try:
+            executed, outcome = self._exec(task, limit)
+            self.executed += executed
+        except PLRuntimeError as err:
+            self.executed += 1
+            self._raise_in(task, err)
+            return _SLICE_END
+        if outcome == _SLICE_END:
+            if self.executed > self.max_instructions:
+                frame = task.frames[-1]
+                err = PLRuntimeError(f"instruction budget of {self.max_instructions} exceeded",
+                                     frame.code.spans[max(0, frame.pc - 1)],
+                                     "raise it with --max-instructions, or look for an endless loop")
+                self._raise_in(task, err, catchable=False)
+                return _SLICE_END
+            self.ready.append(task)
+        elif outcome == _SUSPEND:
+            if task.state is TaskState.WAITING and task.call is not None:
+                self._start_call(task, task.call)
+        elif outcome == _FINISH:
+            self._finish(task)
+        elif outcome == _PAUSE:
+            self.ready.appendleft(task)
+            return _PAUSE
+        return outcome
+
+    def _start_call(self, task: Task, call: AbilityCall) -> None:
+        self.waiting[call.id] = task
+        try:
+            self.backend.start(call)
+        except Exception as e:
+            del self.waiting[call.id]
+            self._deliver_error(task, call, e)
+
+    def _deliver(self, c: Completion) -> None:
+        task = self.waiting.pop(c.call_id, None)
+        if task is None:  # a cancelled call
+            return
+        call = task.call
+        task.call = None
+        if c.error is not None and call is not None:
+            self._deliver_error(task, call, c.error)
+            return
+        value = c.value
+        if isinstance(value, tuple):
+            value = list(value)
+        task.stack.append(value)
+        task.state = TaskState.READY
+        self.ready.append(task)
+
+    def _deliver_error(self, task: Task, call: AbilityCall, e: BaseException) -> None:
+        task.call = None
+        task.state = TaskState.READY
+        err = PLAbilityError(f"ability {call.name} failed: {e}", call.span, error_kind="ability")
+        err.__cause__ = e
+        self._raise_in(task, err, at_pc=False)
+
+    # -- tasks and parallel -----------------------------------------------------------
+    def _spawn(self, task: Task, frame: Frame, arg: tuple[tuple[int, ...], tuple[str | None, ...], int]) -> None:
+        starts, names, join = arg
+        task.join_pc = join
+        task.state = TaskState.JOINING
+        task.children = []
+        task.remaining = len(starts)
+        for i, (start, name) in enumerate(zip(starts, names, strict=True), 1):
+            child = Task(self._next_task, [Frame(frame.code, frame.locals, 0, start)],
+                         branch=f"{task.branch}.{i}" if task.branch else str(i), branch_name=name,
+                         parent=task, depth_offset=task.depth_offset + len(task.frames))
+            self._next_task += 1
+            task.children.append(child)
+            self.ready.append(child)
+        if not starts:
+            frame.pc = join
+            task.state = TaskState.READY
+            self.ready.append(task)
+
+    def _finish(self, task: Task) -> None:
+        task.state = TaskState.DONE
+        parent = task.parent
+        if parent is None:
+            self.finished = True
+            return
+        parent.remaining -= 1
+        if parent.remaining == 0 and parent.state is TaskState.JOINING:
+            parent.frames[-1].pc = parent.join_pc
+            parent.state = TaskState.READY
+            self.ready.append(parent)
+
+    def _cancel(self, task: Task) -> None:
+        if task.state in (TaskState.DONE, TaskState.FAILED, TaskState.CANCELLED):
+            return
+        for child in task.children:
+            self._cancel(child)
+        if task.call is not None and task.call.id in self.waiting:
+            del self.waiting[task.call.id]
+            self.backend.cancel(task.call.id)
+        task.call = None
+        for rec in task.open_steps():
+            self._close_step(task, rec, "cancelled", None)
+        task.state = TaskState.CANCELLED
+        if task in self.ready:
+            self.ready.remove(task)
+
+    # -- errors -----------------------------------------------------------------------
+    def _traceback(self, task: Task) -> list[TraceEntry]:
+        chain: list[Task] = []
+        t: Task | None = task
+        while t is not None:
+            chain.append(t)
+            t = t.parent
+        out: list[TraceEntry] = []
+        for t in reversed(chain):
+            for f in t.frames:
+                pc = max(0, f.pc - 1)
+                span = f.code.spans[pc] if f.code.spans else None
+                if span is not None:
+                    name = f.code.name if f.code.kind in ("proc", "operation") else "<program>"
+                    if f.code.kind == "operation":
+                        name = f"operation {name}"
+                    if t.branch and f is t.frames[0]:
+                        name += f" ({t.label()})"
+                    out.append(TraceEntry(span, name))
+        return out
+
+    def _raise_in(self, task: Task, err: PLRuntimeError, catchable: bool = True, at_pc: bool = True) -> None:
+        """Unwind `task` to the innermost `try`, closing steps; fail the task if none."""
+        if not err.traceback:
+            if err.span is None and task.frames:
+                f = task.frames[-1]
+                err.span = f.code.spans[max(0, f.pc - 1)]
+            err.traceback = self._traceback(task)
+            err.step = task.innermost_step()
+            if task.branch and err.branch is None:
+                err.branch = task.label()
+        while task.frames:
+            frame = task.frames[-1]
+            while frame.blocks:
+                blk = frame.blocks.pop()
+                if blk.kind == STEP and blk.step is not None:
+                    self._close_step(task, blk.step, "failed", err.message)
+                elif blk.kind == TRY and catchable:
+                    del task.stack[blk.depth:]
+                    task.stack.append(error_record(err))
+                    frame.pc = blk.handler
+                    task.state = TaskState.READY
+                    self.ready.append(task)
+                    return
+            task.frames.pop()
+        task.state = TaskState.FAILED
+        parent = task.parent
+        if parent is None:
+            self.error = err
+            self.finished = True
+            return
+        for sibling in parent.children:
+            if sibling is not task:
+                self._cancel(sibling)
+        parent.state = TaskState.READY
+        self._raise_in(parent, err, catchable)
+
+    # -- steps ------------------------------------------------------------------------
+    def _open_step(self, task: Task, frame: Frame, name: Any) -> int:
+        if type(name) is not str:
+            raise PLRuntimeError(f"step name must be str, not {type_name(name)}")
+        rec = StepRecord(name, task.id, task.branch, self.backend.now())
+        self.steps.append(rec)
+        frame.blocks.append(Block(STEP, step=rec))
+        if self.hooks is not None:
+            ev = StepEvent("begin", name, task.id, task.branch, rec.start)
+            if self.hooks.on_step(ev) is Action.PAUSE:
+                return _PAUSE
+        return _SLICE_END
+
+    def _close_step(self, task: Task, rec: StepRecord, status: str, error: str | None) -> None:
+        rec.status = status
+        rec.error = error
+        rec.end = self.backend.now()
+        if self.hooks is not None:
+            self.hooks.on_step(StepEvent(status, rec.name, task.id, task.branch, rec.end, error))
+
+    def _print(self, args: list[Any]) -> None:
+        self.out.write(" ".join(to_str(a) for a in args) + "\n")
+
+    def _ability_call(self, task: Task, ability: Any, values: list[Any]) -> AbilityCall:
+        args: dict[str, Any] = {}
+        for p, v in zip(ability.params, values, strict=True):
+            if not accepts(p.type, type_name(v)):
+                raise PLRuntimeError(f"argument '{p.name}' of {ability.name} must be {p.type}, not {type_name(v)}")
+            args[p.name] = v
+        frame = task.frames[-1]
+        call = AbilityCall(self._next_call, ability.name, ability.service, args, task.id, task.branch,
+                           frame.code.spans[frame.pc - 1])
+        self._next_call += 1
+        return call
+
+    # -- the interpreter loop ---------------------------------------------------------
+    def _exec(self, task: Task, limit: int) -> tuple[int, int]:  # noqa: C901 - one dispatch loop
+        frames = task.frames
+        frame = frames[-1]
+        code = frame.instrs
+        pc = frame.pc
+        locs = frame.locals
+        stack = task.stack
+        push = stack.append
+        pop = stack.pop
+        glob = self.globals
+        procs = self.exe.procs
+        right: Any = None
+        op = arg = 0
+        n = -1
+        try:
+            for n in range(limit):  # noqa: B007 - n is read after the loop
+                op, arg = code[pc]
+                pc += 1
+                if op == 1:  # LOAD_LOCAL
+                    push(locs[arg])
+                elif op == 0:  # LOAD_CONST
+                    push(arg)
+                elif op == 2:  # STORE_LOCAL
+                    locs[arg] = pop()
+                elif op == 20:  # JUMP_IF_FALSE
+                    right = pop()
+                    if right is False:
+                        pc = arg
+                    elif right is not True:
+                        raise PLRuntimeError(f"condition must be bool, not {type_name(right)}")
+                elif op == 6:  # ADD
+                    right = pop()
+                    stack[-1] = stack[-1] + right
+                elif op == 15:  # LT
+                    right = pop()
+                    stack[-1] = stack[-1] < right
+                elif op == 19:  # JUMP
+                    pc = arg
+                elif op == 7:  # SUB
+                    right = pop()
+                    stack[-1] = stack[-1] - right
+                elif op == 8:  # MUL
+                    right = pop()
+                    stack[-1] = stack[-1] * right
+                elif op == 10:  # MOD
+                    right = pop()
+                    stack[-1] = stack[-1] % right
+                elif op == 28:  # FOR_ITER
+                    right = next(stack[-1], _DONE)
+                    if right is _DONE:
+                        pop()
+                        pc = arg
+                    else:
+                        push(right)
+                elif op == 5:  # POP
+                    pop()
+                elif op == 3:  # LOAD_GLOBAL
+                    right = glob[arg[0]]
+                    if right is _UNSET:
+                        raise PLRuntimeError(f"'{arg[1]}' is used before its definition")
+                    push(right)
+                elif op == 4:  # STORE_GLOBAL
+                    glob[arg] = pop()
+                elif op == 13:  # EQ
+                    right = pop()
+                    stack[-1] = stack[-1] == right
+                elif op == 14:  # NE
+                    right = pop()
+                    stack[-1] = stack[-1] != right
+                elif op == 16:  # LE
+                    right = pop()
+                    stack[-1] = stack[-1] <= right
+                elif op == 17:  # GT
+                    right = pop()
+                    stack[-1] = stack[-1] > right
+                elif op == 18:  # GE
+                    right = pop()
+                    stack[-1] = stack[-1] >= right
+                elif op == 9:  # DIV
+                    right = pop()
+                    stack[-1] = stack[-1] / right
+                elif op == 29:  # CALL
+                    callee = procs[arg[0]]
+                    if len(frames) + task.depth_offset >= self.max_depth:
+                        raise PLRuntimeError(f"recursion limit of {self.max_depth} calls exceeded in '{callee.name}'")
+                    frame.pc = pc
+                    nargs = arg[1]
+                    if nargs:
+                        locs = stack[-nargs:]
+                        del stack[-nargs:]
+                    else:
+                        locs = []
+                    if callee.nlocals > nargs:
+                        locs.extend([None] * (callee.nlocals - nargs))
+                    frame = Frame(callee, locs, len(stack))
+                    frames.append(frame)
+                    code = frame.instrs
+                    pc = 0
+                elif op == 32:  # RETURN
+                    right = pop()
+                    del stack[frame.base:]
+                    frames.pop()
+                    frame = frames[-1]
+                    code = frame.instrs
+                    pc = frame.pc
+                    locs = frame.locals
+                    push(right)
+                elif op == 33:  # CHECK_TYPE
+                    if not is_instance(locs[arg[0]], arg[1]):
+                        raise PLRuntimeError(f"'{arg[2]}' must be {arg[1]}, not {type_name(locs[arg[0]])}")
+                elif op == 11:  # NEG
+                    right = stack[-1]
+                    if type(right) is bool:
+                        raise TypeError("bool")
+                    stack[-1] = -right
+                elif op == 12:  # NOT
+                    right = stack[-1]
+                    if right is True:
+                        stack[-1] = False
+                    elif right is False:
+                        stack[-1] = True
+                    else:
+                        raise PLRuntimeError(f"'not' needs a bool, not {type_name(right)}")
+                elif op == 25:  # INDEX
+                    right = pop()
+                    obj = stack[-1]
+                    if type(right) is bool or (type(obj) is list and type(right) is not int):
+                        raise PLRuntimeError(index_failure(obj, right).message)
+                    stack[-1] = obj[right]
+                elif op == 26:  # FIELD
+                    right = stack[-1]
+                    if type(right) is dict and arg in right:
+                        stack[-1] = right[arg]
+                    else:
+                        stack[-1] = get_field(right, arg)
+                elif op == 23:  # BUILD_LIST
+                    if arg:
+                        right = stack[-arg:]
+                        del stack[-arg:]
+                    else:
+                        right = []
+                    push(right)
+                elif op == 24:  # BUILD_RECORD
+                    k = len(arg)
+                    right = dict(zip(arg, stack[-k:], strict=True)) if k else {}
+                    if k:
+                        del stack[-k:]
+                    push(right)
+                elif op == 27:  # GET_ITER
+                    right = stack[-1]
+                    if type(right) is not list:
+                        raise PLRuntimeError(f"for loops iterate over a list, not {type_name(right)}")
+                    stack[-1] = iter(right)
+                elif op == 30:  # CALL_BUILTIN
+                    b, k = arg
+                    if k:
+                        right = stack[-k:]
+                        del stack[-k:]
+                    else:
+                        right = []
+                    if b.fn is None:
+                        self._print(right)
+                        push(None)
+                    else:
+                        push(b.fn(*right))
+                elif op == 31:  # CALL_ABILITY
+                    ability, k = arg
+                    values = stack[-k:] if k else []
+                    if k:
+                        del stack[-k:]
+                    frame.pc = pc
+                    task.call = self._ability_call(task, ability, values)
+                    task.state = TaskState.WAITING
+                    return n + 1, _SUSPEND
+                elif op == 34:  # STEP_BEGIN
+                    frame.pc = pc
+                    if self._open_step(task, frame, pop()) == _PAUSE:
+                        return n + 1, _PAUSE
+                elif op == 35:  # STEP_END
+                    blk = frame.blocks.pop()
+                    if blk.step is not None:
+                        self._close_step(task, blk.step, "completed", None)
+                elif op == 36:  # TRY_BEGIN
+                    frame.blocks.append(Block(TRY, arg, len(stack)))
+                elif op == 37:  # TRY_END
+                    frame.blocks.pop()
+                elif op == 38:  # FAIL
+                    raise PLRuntimeError(to_str(pop()), error_kind="fail")
+                elif op == 39:  # ASSERT
+                    right = pop()
+                    cond = pop()
+                    if cond is not True:
+                        if cond is False:
+                            raise PLRuntimeError(to_str(right), error_kind="assert")
+                        raise PLRuntimeError(f"assert condition must be bool, not {type_name(cond)}")
+                elif op == 40:  # PARALLEL
+                    frame.pc = pc
+                    self._spawn(task, frame, arg)
+                    return n + 1, _SUSPEND
+                elif op == 41 or op == 42:  # BRANCH_END, HALT
+                    frame.pc = pc
+                    return n + 1, _FINISH
+                else:
+                    raise PLRuntimeError(f"bad opcode {op}")
+        except PLRuntimeError as e:
+            frame.pc = pc
+            if e.span is None:
+                e.span = frame.code.spans[pc - 1]
+            raise
+        except Exception as e:
+            frame.pc = pc
+            err = failure(op, arg, e, stack, right)
+            err.span = frame.code.spans[pc - 1]
+            raise err from e
+        frame.pc = pc
+        return n + 1, _SLICE_END
+
+
+def op_name(op: int) -> str:
+    return Op(op).name

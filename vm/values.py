@@ -1,0 +1,86 @@
+"""Run-time value helpers of the VM: field access, failure messages, error records.
+
+PL values are plain Python values (see `pl_lang.types`); this module holds the slow paths
+the interpreter loop calls when the fast path does not apply or an operation fails.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from fcm.pose import Pose
+from pl_lang.builtins import Builtin, BuiltinError
+from pl_lang.errors import PLRuntimeError
+from pl_lang.types import is_instance, to_str, type_name, value_repr
+from vm.bytecode import Op
+
+__all__ = ["error_record", "failure", "get_field", "is_instance", "to_str", "type_name"]
+
+_POSE_FIELDS = ("x", "y", "z", "rx", "ry", "rz", "position", "quaternion")
+_SYMBOL = {Op.ADD: "+", Op.SUB: "-", Op.MUL: "*", Op.DIV: "/", Op.MOD: "%", Op.LT: "<",
+           Op.LE: "<=", Op.GT: ">", Op.GE: ">="}
+
+
+def get_field(obj: Any, name: str) -> Any:
+    """`obj.name` for records (dict) and poses (x y z rx ry rz [m, rad], position, quaternion)."""
+    if type(obj) is dict:
+        if name in obj:
+            return obj[name]
+        raise PLRuntimeError(f"record has no field '{name}'; available: {', '.join(obj) or '(none)'}")
+    if isinstance(obj, Pose):
+        if name in ("x", "y", "z"):
+            return obj.position["xyz".index(name)]
+        if name in ("rx", "ry", "rz"):
+            return obj.rpy()[("rx", "ry", "rz").index(name)]
+        if name == "position":
+            return list(obj.position)
+        if name == "quaternion":
+            return list(obj.quaternion)
+        raise PLRuntimeError(f"pose has no field '{name}'; available: {', '.join(_POSE_FIELDS)}")
+    raise PLRuntimeError(f"a {type_name(obj)} has no fields (reading '.{name}')")
+
+
+def index_failure(obj: Any, index: Any) -> PLRuntimeError:
+    if type(obj) is list or type(obj) is str:
+        if type(index) is not int:
+            return PLRuntimeError(f"{type_name(obj)} index must be int, not {type_name(index)}")
+        return PLRuntimeError(f"index {index} out of range for a {type_name(obj)} of length {len(obj)}")
+    if type(obj) is dict:
+        return PLRuntimeError(f"record has no field {value_repr(index)}; available: {', '.join(obj) or '(none)'}")
+    return PLRuntimeError(f"cannot index a {type_name(obj)}")
+
+
+def failure(op: int, arg: Any, exc: Exception, stack: list[Any], right: Any) -> PLRuntimeError:
+    """A PL error describing why instruction (op, arg) raised `exc`.
+
+    For binary operators the left operand is still on top of `stack` and `right` is the
+    right operand."""
+    if isinstance(exc, BuiltinError):
+        return PLRuntimeError(str(exc))
+    if isinstance(exc, RecursionError):
+        return PLRuntimeError("value nesting too deep")
+    o = Op(op)
+    if o in _SYMBOL:
+        left = stack[-1] if stack else None
+        if isinstance(exc, ZeroDivisionError):
+            return PLRuntimeError("division by zero" if o != Op.MOD else "modulo by zero")
+        return PLRuntimeError(f"unsupported operand types for '{_SYMBOL[o]}': {type_name(left)} and {type_name(right)}")
+    if o == Op.NEG:
+        return PLRuntimeError(f"unary '-' needs a number, not {type_name(stack[-1])}")
+    if o == Op.INDEX:
+        return index_failure(stack[-1], right)
+    if o == Op.CALL_BUILTIN:
+        b: Builtin = arg[0]
+        return PLRuntimeError(f"{b.name}(): {exc}")
+    return PLRuntimeError(f"{o.name.lower()}: {exc}")
+
+
+def error_record(err: PLRuntimeError) -> dict[str, Any]:
+    """The record a `recover (e)` block receives."""
+    return {
+        "message": err.message,
+        "kind": err.error_kind,
+        "line": err.span.line if err.span else 0,
+        "step": err.step,
+        "branch": err.branch,
+    }
