@@ -1,0 +1,130 @@
+"""`aaplan sequences DESIGN`: assembly sequences of a design with their feasibility.
+
+Prints a table (rich); `--json` prints the `SequenceSet` (`count`, `sequences`) as one JSON
+object; `--svg FILE` draws the AND/OR graph. Exit 0 when some sequence is feasible, 1 when
+none is, 2 for bad input (e.g. a disconnected liaison graph).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+DEFAULT_LIMIT = 1000
+"""Sequences listed by default (the count is always exact)."""
+
+
+def register(sub: Any) -> None:
+    p: argparse.ArgumentParser = sub.add_parser("sequences", help="assembly sequences of a design (AND/OR graph, feasibility)")
+    p.add_argument("design", type=Path, help="design JSON file")
+    p.add_argument("--json", action="store_true", help="print {count, sequences} as JSON")
+    p.add_argument("--svg", type=Path, metavar="FILE", help="write the AND/OR graph as SVG")
+    p.add_argument("--limit", type=int, default=DEFAULT_LIMIT, metavar="N", help=f"list at most N sequences (default {DEFAULT_LIMIT})")
+    p.add_argument("--no-feasibility", action="store_true", help="skip the geometric feasibility check")
+    p.add_argument("--feasible-only", action="store_true", help="list only feasible sequences")
+    p.add_argument("--contact-tolerance", type=float, metavar="D", help="contact inference tolerance [design units] (designs without joints)")
+    p.add_argument("--tolerance", type=float, metavar="D", help="penetration below this is not a collision [design units]")
+    p.add_argument("--substeps", type=int, default=1, metavar="K", help="divide the paper's translation step by K (finer, more queries)")
+    p.set_defaults(func=run)
+
+
+class _LazyProgress:
+    """A rich progress bar on stderr that appears only once a run has taken over a second."""
+
+    def __init__(self, quiet: bool) -> None:
+        self.start = time.perf_counter()
+        self.quiet = quiet
+        self.bar: Any = None
+        self.task: Any = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.quiet or not sys.stderr.isatty():
+            return
+        if self.bar is None:
+            if time.perf_counter() - self.start < 1.0:
+                return
+            from rich.console import Console
+            from rich.progress import Progress
+
+            self.bar = Progress(console=Console(stderr=True), transient=True)
+            self.bar.start()
+            self.task = self.bar.add_task("checking joins", total=total)
+        self.bar.update(self.task, completed=done)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def run(args: argparse.Namespace) -> int:
+    from fcm.loaders import load_design
+    from planning.analysis import SequenceOptions, analyse_sequences
+    from planning.errors import PlanningInputError
+    from planning.feasibility import FeasibilityOptions
+
+    if args.limit < 0:
+        raise PlanningInputError("--limit", f"expected a count >= 0, got {args.limit}")
+    if args.substeps < 1:
+        raise PlanningInputError("--substeps", f"expected an integer >= 1, got {args.substeps}")
+    for name in ("contact_tolerance", "tolerance"):
+        value = getattr(args, name)
+        if value is not None and value < 0:
+            raise PlanningInputError("--" + name.replace("_", "-"), f"expected a length >= 0, got {value:g}")
+    design = load_design(args.design)
+    options = SequenceOptions(
+        contact_tolerance=args.contact_tolerance, feasibility=not args.no_feasibility,
+        feasible_only=args.feasible_only, check=FeasibilityOptions(substeps=args.substeps, tolerance=args.tolerance),
+    )
+    started = time.perf_counter()
+    progress = _LazyProgress(quiet=False)
+    try:
+        result = analyse_sequences(design, options, limit=args.limit, progress=progress)
+    finally:
+        progress.close()
+    elapsed = time.perf_counter() - started
+    if args.svg is not None:
+        from planning.svg import and_or_svg
+
+        args.svg.write_text(and_or_svg(result), encoding="utf-8")
+    if args.json:
+        print(json.dumps(result.sequence_set().model_dump(mode="json")))
+    else:
+        _table(result, elapsed)
+    feasible = result.feasible_count if result.feasible_count is not None else sum(s.feasible for s in result.sequences)
+    return 0 if feasible > 0 else 1
+
+
+def _table(result: Any, elapsed: float) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from planning.feasibility import AXES
+
+    def dname(d: Any) -> str:
+        for n, a in AXES:
+            if d is not None and all(abs(x - y) < 1e-9 for x, y in zip(a, d, strict=True)):
+                return n
+        return "-" if d is None else "(" + ", ".join(f"{c:.2f}" for c in d) + ")"
+
+    table = Table(title=f"{result.design.name}: assembly sequences")
+    table.add_column("#", justify="right")
+    table.add_column("sequence")
+    table.add_column("feasible")
+    table.add_column("joins (label = base + moving, insertion direction)")
+    table.add_column("blocked")
+    for i, seq in enumerate(result.sequences, 1):
+        joins = "; ".join(f"{j.label} = {j.base} + {j.moving} {dname(j.direction)}" for j in seq.joins)
+        blocked = "; ".join(m for j in seq.joins if not j.feasible for m in j.blocked)
+        table.add_row(str(i), seq.notation, "[green]yes[/]" if seq.feasible else "[red]no[/]", joins, blocked)
+    console = Console()
+    console.print(table)
+    g = result.graph
+    how = f"inferred from contacts (tolerance {g.graph['tolerance']:g} {result.design.units})" if g.graph.get("inferred") else "from joints"
+    feasible = "not all checked" if result.feasible_count is None else str(result.feasible_count)
+    console.print(f"{len(g.nodes)} parts, {len(g.edges)} liaisons {how}; {result.count} sequences, "
+                  f"{feasible} feasible; listed {len(result.sequences)}; {result.joins_checked} joins checked, "
+                  f"{result.queries} collision queries; {elapsed:.2f} s")
