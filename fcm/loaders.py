@@ -45,6 +45,25 @@ def read_json(path: str | Path) -> Any:
         raise FCMError(p, f"line {exc.lineno} column {exc.colno}", f"invalid JSON: {exc.msg}") from None
 
 
+JSON_TYPE_NAMES = {
+    "tuple_type": "a JSON array", "list_type": "a JSON array", "dict_type": "a JSON object",
+    "model_type": "a JSON object", "model_attributes_type": "a JSON object",
+}
+"""pydantic error types whose message speaks Python; these say what JSON was expected."""
+
+
+def _json_type(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return f"boolean {json.dumps(value)}"
+    if isinstance(value, int | float):
+        return f"number {json.dumps(value)}"
+    if isinstance(value, str):
+        return f"string {json.dumps(value)[:60]}"
+    return "an array" if isinstance(value, list) else "an object"
+
+
 def _describe(err: dict[str, Any]) -> str:
     msg = str(err["msg"])
     msg = msg.removeprefix("Value error, ")
@@ -52,6 +71,9 @@ def _describe(err: dict[str, Any]) -> str:
         return "required field is missing"
     if err["type"] == "extra_forbidden":
         return "unknown field (not part of the schema)"
+    if err["type"] in JSON_TYPE_NAMES:
+        got = err.get("input")
+        return f"expected {JSON_TYPE_NAMES[err['type']]}, got {_json_type(got)}"
     if "input" in err and err["type"] not in ("value_error",) and not isinstance(err["input"], dict | list):
         return f"{msg} (got {json.dumps(err['input'])[:60]})"
     return msg
@@ -113,7 +135,10 @@ def load_design(path: str | Path, check_meshes: bool = True) -> Design:
         try:
             mesh = load_mesh(mp, 1.0)
         except MeshLoadError as exc:
-            raise FCMError(p, f"parts[{i}].mesh", f"file '{part.mesh}': {exc}") from None
+            reason = str(exc)
+            if isinstance(exc.__cause__, ImportError):  # trimesh fell back to a parser it lacks
+                reason = f"cannot load mesh: not a readable {mp.suffix.lstrip('.').upper() or 'mesh'} file (corrupt or another format)"
+            raise FCMError(p, f"parts[{i}].mesh", f"file '{part.mesh}': {reason}") from None
         size = extent(mesh) * scale
         if size > MAX_PART_SIZE_M:
             raise FCMError(p, f"parts[{i}].mesh", f"part '{part.id}' is {size:g} m across with units '{design.units}'; "
@@ -122,6 +147,7 @@ def load_design(path: str | Path, check_meshes: bool = True) -> Design:
         rp = (p.parent / design.recipes)
         if not rp.is_file():
             raise FCMError(p, "recipes", f"file '{design.recipes}' not found")
+        load_recipes(rp, design)  # errors name the recipes file and its JSON path
     return design
 
 
@@ -181,10 +207,13 @@ def load_bop(path: str | Path) -> BOP:
     bop = load_model(p, BOP)
     _unique(p, ((f"operations[{i}].id", o.id) for i, o in enumerate(bop.operations)), "operation id")
     known: set[str] = set()
+    all_ids = [o.id for o in bop.operations]
     for i, op in enumerate(bop.operations):
         for k, dep in enumerate(op.depends_on):
+            if dep not in all_ids:
+                raise FCMError(p, f"operations[{i}].depends_on[{k}]", f"unknown operation '{dep}'; operations are: {', '.join(all_ids)}")
             if dep not in known:
-                raise FCMError(p, f"operations[{i}].depends_on[{k}]", f"'{dep}' is not an earlier operation")
+                raise FCMError(p, f"operations[{i}].depends_on[{k}]", f"'{dep}' is not an earlier operation (dependencies must come before the operation)")
         known.add(op.id)
     return bop
 
@@ -203,10 +232,13 @@ def load_any(path: str | Path) -> FCMModel:
     """Load any FCM file by its `kind` field."""
     p = Path(path)
     data = read_json(p)
-    kind = data.get("kind") if isinstance(data, dict) else None
+    if not isinstance(data, dict):
+        raise FCMError(p, "(top level)", f"expected a JSON object with a \"kind\" field, got {_json_type(data)}")
+    kind = data.get("kind")
     loaders = {"design": load_design, "cell": load_cell, "tooling": load_tooling, "bop": load_bop}
     if kind in loaders:
         return loaders[kind](p)  # type: ignore[operator,no-any-return]
     if kind not in KINDS:
-        raise FCMError(p, "kind", f"expected one of {', '.join(sorted(KINDS))}, got {json.dumps(kind)}")
+        got = "nothing (field is missing)" if "kind" not in data else json.dumps(kind)
+        raise FCMError(p, "kind", f"expected one of {', '.join(sorted(KINDS))}, got {got}")
     return validate(p, data, KINDS[kind])
