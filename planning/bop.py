@@ -122,6 +122,8 @@ def build_bop(match: CellMatch, design: Design, db: ToolingDatabase, bop_path: s
     for op in match.plan.operations:
         res = match.resources(op)
         models = {role: match.assignment[s].model for role, s in op.slots.items()}
+        if "robot" in res:
+            models["robot"] = match.cell.robot(res["robot"]).model
         ops.append(Operation(id=op.id, kind=op.kind, level=match.levels[op.id], parts=list(op.parts),
                              fastener=op.fastener, resources=res, models=models,
                              parameters=_parameters(op, match, fr, design, db, res),

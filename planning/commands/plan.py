@@ -97,6 +97,9 @@ def write_atomic(path: Path, text: str) -> None:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -154,11 +157,12 @@ def run(args: argparse.Namespace) -> int:
 
 def _print_table(outcomes: list[Outcome], best: Outcome | None, args: argparse.Namespace) -> None:
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
-    table = Table(title=f"{args.design.name}: {len(outcomes)} sequences, cell {args.cell.name}")
+    table = Table(title=escape(f"{args.design.name}: {len(outcomes)} sequences, cell {args.cell.name}"))
     for col in ("sequence", "feasible", "cell match", "cycle [s]", "tooling [EUR]", "energy [kJ]", "reason / would pass with"):
-        table.add_column(col, overflow="fold")
+        table.add_column(escape(col), overflow="fold")
     for o in outcomes:
         k = o.kpis
         note = o.reason or ""
@@ -168,10 +172,10 @@ def _print_table(outcomes: list[Outcome], best: Outcome | None, args: argparse.N
         table.add_row(o.sequence.notation + mark, "yes" if o.sequence.feasible else "no", "yes" if o.cell_match else "no",
                       f"{k.cycle_time:.1f}" if k and k.cycle_time is not None else "",
                       f"{k.tooling_cost:.0f}" if k and k.tooling_cost is not None else "",
-                      f"{k.energy / 1000:.1f}" if k and k.energy is not None else "", note)
+                      f"{k.energy / 1000:.1f}" if k and k.energy is not None else "", escape(note))
     console = Console(width=160)
     console.print(table)
     if best is not None:
-        console.print(f"wrote {args.out}: sequence {best.sequence.notation} (best by {args.kpi})")
+        console.print(escape(f"wrote {args.out}: sequence {best.sequence.notation} (best by {args.kpi})"))
     else:
         console.print("no sequence passes cell matching; nothing written")
