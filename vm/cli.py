@@ -1,0 +1,121 @@
+"""`plvm`: run a PL program, or print its bytecode.
+
+    plvm PROGRAM.pl [--backend null] [--report report.json] [--calls]
+    plvm --disasm PROGRAM.pl
+
+Exit codes: 0 the program completed, 1 it failed at run time (a step failed), 2 bad
+input (unreadable file, PL syntax or check error, unknown backend). Bad input never gives
+a Python traceback: one message `file:line:col: message`, the source line and a caret.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from pl_lang.errors import PLError
+from pl_lang.loader import load_file
+from pl_lang.types import value_repr
+from vm.backend import Backend, ReportsParts
+from vm.backends import UnknownBackend, available, get_factory
+from vm.bytecode import disassemble
+from vm.machine import DEFAULT_MAX_DEPTH, DEFAULT_MAX_INSTRUCTIONS, Machine, RunResult
+from vm.run import build
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="plvm", description="Run a PL program on a backend.")
+    ap.add_argument("program", help="the PL program (.pl)")
+    ap.add_argument("--backend", default="null", help=f"backend name (available: {', '.join(available())})")
+    ap.add_argument("--backend-option", action="append", default=[], metavar="KEY=VALUE",
+                    help="option passed to the backend factory (repeatable)")
+    ap.add_argument("--report", metavar="FILE", help="write a JSON report (status, steps, parts)")
+    ap.add_argument("--disasm", action="store_true", help="print the bytecode and exit")
+    ap.add_argument("--calls", action="store_true", help="log each ability call to stderr")
+    ap.add_argument("--max-instructions", type=int, default=DEFAULT_MAX_INSTRUCTIONS,
+                    help="instruction budget (default %(default)s)")
+    ap.add_argument("--max-depth", type=int, default=DEFAULT_MAX_DEPTH,
+                    help="recursion limit in calls (default %(default)s)")
+    return ap
+
+
+def report(result: RunResult, backend: Backend) -> dict[str, Any]:
+    """The JSON report of a run: status, steps, parts, error, instructions, time."""
+    parts: dict[str, Any] = {}
+    if isinstance(backend, ReportsParts):
+        for pid, pose in sorted(backend.part_poses().items()):
+            parts[pid] = {"position": list(pose.position), "quaternion": list(pose.quaternion)}
+    err = result.error
+    return {
+        "status": result.status,
+        "steps": [{"name": s.name, "status": s.status, "error": s.error, "branch": s.branch,
+                   "start": s.start, "end": s.end} for s in result.steps],
+        "parts": parts,
+        "error": None if err is None else {"message": err.message, "location": err.location(),
+                                           "step": err.step, "branch": err.branch},
+        "instructions": result.instructions,
+        "time": result.time,
+    }
+
+
+def _log_calls(backend: Backend) -> None:
+    for c in getattr(backend, "calls", []):
+        args = ", ".join(f"{k}={value_repr(v)}" for k, v in c.args.items())
+        where = f"branch {c.branch}" if c.branch else "main"
+        print(f"[{c.start:8.3f}s .. {c.end if c.end is not None else float('nan'):8.3f}s] {where}: {c.name}({args})",
+              file=sys.stderr)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        unit = load_file(args.program)
+        exe = build(unit)
+    except (OSError, UnicodeDecodeError) as e:
+        print(f"{args.program}: cannot read: {e}", file=sys.stderr)
+        return 2
+    except PLError as e:
+        print(e.render(), file=sys.stderr)
+        return 2
+    if args.disasm:
+        print(disassemble(exe))
+        return 0
+    options: dict[str, str] = {"program": str(Path(args.program))}
+    for kv in args.backend_option:
+        key, sep, value = kv.partition("=")
+        if not sep:
+            print(f"--backend-option {kv!r}: expected KEY=VALUE", file=sys.stderr)
+            return 2
+        options[key] = value
+    try:
+        backend = get_factory(args.backend)(options)
+    except UnknownBackend as e:
+        print(f"plvm: {e}", file=sys.stderr)
+        return 2
+    except (OSError, ValueError) as e:
+        print(f"plvm: backend '{args.backend}' could not start: {e}", file=sys.stderr)
+        return 2
+    machine = Machine(exe, backend, max_instructions=args.max_instructions, max_depth=args.max_depth)
+    result = machine.run()
+    sys.stdout.flush()
+    if args.calls:
+        _log_calls(backend)
+    if result.error is not None:
+        print(result.error.render(), file=sys.stderr)
+        cause = result.error.__cause__
+        if cause is not None and result.error.kind == "ability":
+            print(f"caused by: {type(cause).__name__}: {cause}", file=sys.stderr)
+    if args.report:
+        try:
+            Path(args.report).write_text(json.dumps(report(result, backend), indent=2) + "\n", encoding="utf-8")
+        except OSError as e:
+            print(f"plvm: cannot write report {args.report}: {e}", file=sys.stderr)
+            return 2
+    return 0 if result.status == "completed" else 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
