@@ -136,7 +136,7 @@ def build_bop(match: CellMatch, design: Design, db: ToolingDatabase, bop_path: s
             robot = match.cell.robot(rid)
             ops.append(Operation(id=f"op{k}", kind="go_home", level=top + 1, resources={"robot": rid},
                                  models={"robot": robot.model}, parameters={"robot": rid, "joints": list(robot.home)},
-                                 depends_on=finals))
+                                 depends_on=finals, join=None))
     base = Path(bop_path).resolve().parent if bop_path else Path.cwd()
 
     def rel(p: Path | None, fallback: str) -> str:
@@ -145,4 +145,4 @@ def build_bop(match: CellMatch, design: Design, db: ToolingDatabase, bop_path: s
     seq = match.plan.sequence
     return BOP(name=f"{design.name} {seq.notation}", design=rel(design.source, design.name),
                cell=rel(match.cell.source, match.cell.name), sequence=seq.notation, operations=ops,
-               kpis=kpis or KPIs())
+               kpis=kpis or KPIs(cycle_time=None, tooling_cost=None, energy=None))

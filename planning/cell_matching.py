@@ -15,6 +15,7 @@ exists, `CellMatchError` names the operation and the resource model it could not
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import networkx as nx
 
@@ -69,7 +70,7 @@ def check_cell(cell: Cell, db: ToolingDatabase, file: str = "cell") -> None:
     """Every model in the cell exists in the tooling database of its kind (bad input)."""
     if not cell.robots:
         raise PlanningInputError(file, "robots: a cell needs at least one robot")
-    kinds = {"gripper": db.grippers, "screwdriver": db.screwdrivers}
+    kinds: dict[str, list[Any]] = {"gripper": db.grippers, "screwdriver": db.screwdrivers}
     for i, t in enumerate(cell.tools):
         known = [x.model for x in kinds[t.kind]]
         if t.model not in known:
@@ -213,7 +214,8 @@ def _add(cell: Cell, slot: Slot, db: ToolingDatabase, n: int) -> str:
     if slot.kind == "screw_feeder":
         cell.screw_feeders.append(CellScrewFeeder(id=f"added_feeder_{n}", model=model, pose=Pose()))
         return f"+1 screw feeder for {slot.serves} (tooling db: {', '.join(slot.models)})"
-    cell.tools.append(Tool(id=f"added_{slot.kind}_{n}", model=model, kind=slot.kind))  # type: ignore[arg-type]
+    cell.tools.append(Tool(id=f"added_{slot.kind}_{n}", model=model, kind=slot.kind, tcp=Pose(),
+                           mass=0.0, mesh=None))
     cell.robots.append(Robot(id=f"added_robot_{n}", base=Pose(), tool=f"added_{slot.kind}_{n}"))
     return f"+1 robot with a {slot.kind} of model {model} (serves {slot.serves}; tooling db: {', '.join(slot.models)})"
 

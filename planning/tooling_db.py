@@ -9,13 +9,13 @@ functions (`grippers_for`, `jigs_holding`, ...) work on an in-memory `ToolingDat
 
 from __future__ import annotations
 
+import builtins
 import json
 import sqlite3
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel
-
+from fcm.base import FCMModel
 from fcm.design import Design, Part
 from fcm.errors import FCMError
 from fcm.loaders import load_tooling, validate
@@ -25,7 +25,7 @@ from fcm.tooling import Gripper, Jig, Screwdriver, ScrewFeeder, ToolingDatabase
 ToolingKind = Literal["gripper", "jig", "screwdriver", "screw_feeder"]
 ToolingEntry = Gripper | Jig | Screwdriver | ScrewFeeder
 
-KIND_CLASS: dict[str, type[BaseModel]] = {
+KIND_CLASS: dict[str, type[FCMModel]] = {
     "gripper": Gripper, "jig": Jig, "screwdriver": Screwdriver, "screw_feeder": ScrewFeeder,
 }
 KIND_FIELD: dict[str, str] = {
@@ -169,10 +169,10 @@ class ToolingStore:
         row = self._con.execute("SELECT data FROM entries WHERE kind = ? AND model = ?", (kind, model)).fetchone()
         return None if row is None else str(row[0])
 
-    def list(self, kind: ToolingKind | None = None) -> list[ToolingEntry]:
+    def list(self, kind: ToolingKind | None = None) -> builtins.list[ToolingEntry]:
         """Entries of one kind (or all), ordered by kind then model."""
         rows = self._con.execute("SELECT kind, model, data FROM entries ORDER BY kind, model").fetchall()
-        out: list[ToolingEntry] = []
+        out: builtins.list[ToolingEntry] = []
         for k, model, data in rows:
             if kind is None or k == kind:
                 if k not in KIND_CLASS:
@@ -196,7 +196,7 @@ class ToolingStore:
         self._con.commit()
         return entry
 
-    def match(self, model: str) -> dict[str, list[str]]:
+    def match(self, model: str) -> dict[str, builtins.list[str]]:
         return match(self.to_database(), model)
 
     def to_database(self) -> ToolingDatabase:
