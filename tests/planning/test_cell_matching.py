@@ -163,3 +163,34 @@ def test_ur5e_home_tcp_matches_published_geometry() -> None:
     p = ur5e_flange([0.0] * 6).position
     assert p == pytest.approx((-0.8172, -0.1333 - 0.0996, 0.1625 - 0.0997), abs=1e-9)
     assert home_tcp(F.cell(), "ur_right")[2] > 0.8
+
+
+def test_transfer_moves_the_subassembly_between_assembly_frames() -> None:
+    design, db = F.design(), F.tooling()
+    cell = F.cell(grippers=2, extra_jigs=(("asm_c", "jig_profile_l100_asm"),))
+    plan = match_tools(design, F.sequence("CABD"), db, F.recipes())
+    bop = build_bop(match_cell(plan, cell, db), design, db)
+    tr = next(o for o in bop.operations if o.kind == "transfer")
+    assert tr.resources["from_jig"] == "assembly_jig" and tr.resources["target_jig"] == "asm_c"
+    frame_a = cell.jig("assembly_jig").pose * Pose.translation(0, 0, 0.02) * design.part("A").pose.inverse()
+    frame_c = cell.jig("asm_c").pose * Pose.translation(0, 0, 0.02) * design.part("C").pose.inverse()
+    for pid in ("A", "B"):
+        assert tr.parameters["from_part_poses"][pid]["position"] == pytest.approx((frame_a * design.part(pid).pose).position)
+        assert tr.parameters["to_part_poses"][pid]["position"] == pytest.approx((frame_c * design.part(pid).pose).position)
+    assert tr.parameters["insertion_direction"] == pytest.approx([-1.0, 0.0, 0.0])
+    # the screws of the last join are driven in C's frame, after the transfer
+    last = [o for o in bop.operations if o.kind == "fasten"][-1]
+    assert last.parameters["hole_pose"]["position"] == pytest.approx((frame_c * design.fasteners[1].pose).position)
+    assert tr.id in last.depends_on
+
+
+def test_infeasible_sequence_is_reported_not_matched() -> None:
+    from planning.commands.plan import evaluate
+
+    seq = F.sequence("ABDC")
+    seq.joins[1].feasible = False
+    seq.joins[1].blocked = ["-x: C collides with B", "+z: C collides with A"]
+    seq.feasible = False
+    out = evaluate(F.design(), seq, F.cell(), F.tooling(), F.recipes())
+    assert not out.cell_match and out.bop is None
+    assert out.reason == "infeasible: join F (C onto D): -x: C collides with B; +z: C collides with A"
