@@ -6,7 +6,6 @@ Every loader raises `FCMError` for bad input; CLIs print `str(err)` and exit wit
 from __future__ import annotations
 
 import json
-from collections import Counter
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any, TypeVar
@@ -182,12 +181,15 @@ def load_cell(path: str | Path) -> Cell:
     ids += [(f"screw_feeders[{i}].id", f.id) for i, f in enumerate(cell.screw_feeders)]
     _unique(p, ids, "id")
     tool_ids = [t.id for t in cell.tools]
-    mounted = Counter(r.tool for r in cell.robots if r.tool is not None)
+    mounted: dict[str, int] = {}
     for i, r in enumerate(cell.robots):
         if r.tool is not None and r.tool not in tool_ids:
             raise FCMError(p, f"robots[{i}].tool", f"unknown tool '{r.tool}'; tools are: {', '.join(tool_ids) or 'none'}")
-        if r.tool is not None and mounted[r.tool] > 1:
-            raise FCMError(p, f"robots[{i}].tool", f"tool '{r.tool}' is mounted on more than one robot")
+        if r.tool is not None and r.tool in mounted:
+            first = mounted[r.tool]
+            raise FCMError(p, f"robots[{i}].tool", f"tool '{r.tool}' is already mounted on robot '{cell.robots[first].id}' (robots[{first}]); a tool is mounted on one robot")
+        if r.tool is not None:
+            mounted[r.tool] = i
     return cell
 
 
