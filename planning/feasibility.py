@@ -77,6 +77,28 @@ class JoinResult:
     blockers: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
 
+_RAY = np.array([0.5773502691896258, 0.5773502691896257, 0.5773502691896259]) + np.array([1e-3, -2e-3, 3e-3])
+
+
+def inside(mesh: trimesh.Trimesh, point: np.ndarray) -> bool:
+    """Whether `point` lies inside a watertight `mesh` (parity of one ray's crossings,
+    Moller-Trumbore over all triangles with numpy)."""
+    tri = np.asarray(mesh.triangles)
+    d = _RAY / np.linalg.norm(_RAY)
+    e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
+    p = np.cross(d, e2)
+    det = np.einsum("ij,ij->i", e1, p)
+    ok = np.abs(det) > 1e-18
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    s = np.asarray(point, dtype=float) - tri[:, 0]
+    u = np.einsum("ij,ij->i", s, p) * inv
+    q = np.cross(s, e1)
+    v = (q @ d) * inv
+    t = np.einsum("ij,ij->i", e2, q) * inv
+    hits = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)
+    return bool(np.count_nonzero(hits) % 2)
+
+
 def _name(d: tuple[float, float, float]) -> str:
     for n, a in AXES:
         if np.allclose(a, d):
@@ -182,10 +204,10 @@ class FeasibilityChecker:
         """One mesh wholly inside the other's solid (surfaces apart, bbox inside bbox)."""
         if np.all(lo >= self._lo[b]) and np.all(hi <= self._hi[b]) and self._meshes[b].is_watertight:
             self.queries += 1
-            return bool(self._meshes[b].contains(self._meshes[m].vertices[:1] + t)[0])
+            return inside(self._meshes[b], self._meshes[m].vertices[0] + t)
         if np.all(self._lo[b] >= lo) and np.all(self._hi[b] <= hi) and self._meshes[m].is_watertight:
             self.queries += 1
-            return bool(self._meshes[m].contains(self._meshes[b].vertices[:1] - t)[0])
+            return inside(self._meshes[m], self._meshes[b].vertices[0] - t)
         return False
 
     def check(self, base_parts: frozenset[str] | set[str], moving_parts: frozenset[str] | set[str]) -> JoinResult:
