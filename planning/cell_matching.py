@@ -174,7 +174,8 @@ def match_cell(plan: ToolPlan, cell: Cell, db: ToolingDatabase) -> CellMatch:
         users = []
         for c in candidates:
             users += [f"{c.id}{' on ' + c.robot if c.robot else ''}: {_short(spans[o][2])}" for o in busy(sid, c)[:1]]
-        return (f"{op.title}: every {slot.kind.replace('_', ' ')} of model {', '.join(sorted({c.model for c in candidates}))} "
+        what = f"{slot.jig_role} jig" if slot.kind == "jig" else slot.kind.replace("_", " ")
+        return (f"{op.title}: every {what} of model {', '.join(sorted({c.model for c in candidates}))} "
                 f"in cell '{cell.name}' ({len(candidates)}) is in use on level {a} ({'; '.join(users)})")
 
     def search(k: int) -> bool:

@@ -194,3 +194,51 @@ def test_infeasible_sequence_is_reported_not_matched() -> None:
     out = evaluate(F.design(), seq, F.cell(), F.tooling(), F.recipes())
     assert not out.cell_match and out.bop is None
     assert out.reason == "infeasible: join F (C onto D): -x: C collides with B; +z: C collides with A"
+
+
+def _cube_world(n_grippers: int, n_assembly: int):  # type: ignore[no-untyped-def]
+    from fcm.cell import CellJig, Robot, Tool
+    from fcm.design import Design, Joint, Part
+    from fcm.sequence import AssemblySequence, Join
+    from fcm.tooling import Gripper, Jig, ToolingDatabase
+
+    ids = "ABCD"
+    design = Design(name="cubes", parts=[Part(id=p, model="cube", mesh=f"{p}.stl", pose=Pose.translation(0.1 * i, 0, 0))
+                                         for i, p in enumerate(ids)],
+                    joints=[Joint(id=f"j{i}", parts=(ids[i], ids[i + 1]), axis=(1.0, 0.0, 0.0)) for i in range(3)])
+    db = ToolingDatabase(grippers=[Gripper(model="g", serves=["cube"])], jigs=[Jig(model="cube_jig", holds=["cube"])])
+    robots = [Robot(id=f"r{k}", base=Pose.translation(0.5 * k, -0.6, 0.0), tool=f"g{k}") for k in range(n_grippers)]
+    tools = [Tool(id=f"g{k}", model="g", kind="gripper") for k in range(n_grippers)]
+    jigs = [CellJig(id=f"in{k}", model="cube_jig", pose=Pose.translation(0.2 * k, 0.4, 0)) for k in range(4)]
+    jigs += [CellJig(id=f"asm{k}", model="cube_jig", pose=Pose.translation(0.3 * k, 0.0, 0), role="assembly")
+             for k in range(n_assembly)]
+    cell = Cell(name="cubes_cell", robots=robots, tools=tools, jigs=jigs)
+    # (A+B) and (C+D) built side by side, then C+D transferred onto A+B
+    seq = AssemblySequence(notation="ABECDFG", parts=list(ids), joins=[
+        Join(label="E", base="A", moving="B", parts=["A", "B"], joints=["j0"], direction=(-1.0, 0.0, 0.0)),
+        Join(label="F", base="C", moving="D", parts=["C", "D"], joints=["j2"], direction=(-1.0, 0.0, 0.0)),
+        Join(label="G", base="E", moving="F", parts=list(ids), joints=["j1"], direction=(-1.0, 0.0, 0.0))])
+    return design, db, cell, seq
+
+
+def test_subassembly_onto_subassembly_needs_two_assembly_jigs_and_two_grippers() -> None:
+    from planning.cell_matching import _spans
+
+    for grippers, assembly, ok in ((2, 2, True), (1, 2, False), (2, 1, False)):
+        design, db, cell, seq = _cube_world(grippers, assembly)
+        plan = match_tools(design, seq, db, None)
+        if not ok:
+            with pytest.raises(CellMatchError, match="is in use on level"):
+                match_cell(plan, cell, db)
+            continue
+        match = match_cell(plan, cell, db)
+        spans = _spans(plan, match.levels)
+        slots = list(match.assignment)
+        for i, a in enumerate(slots):  # no instance serves two overlapping uses
+            for b in slots[i + 1:]:
+                if match.assignment[a].id == match.assignment[b].id:
+                    assert spans[a][1] < spans[b][0] or spans[b][1] < spans[a][0], (a, b)
+        tr = next(o for o in plan.operations if o.kind == "transfer")
+        assert match.assignment[tr.slots["from_jig"]].id != match.assignment[tr.slots["target_jig"]].id
+        bop = build_bop(match, design, db)
+        assert {o.parameters["grasp_source"] for o in bop.operations if o.kind == "pick"} == {"joint axis"}
