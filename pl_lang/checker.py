@@ -52,6 +52,10 @@ _ARITH_OK: dict[str, set[tuple[str, str]]] = {
 for _op in ("<=", ">", ">="):
     _ARITH_OK[_op] = _ARITH_OK["<"]
 _POSE_BUILTINS = ("pose", "translate", "rotate", "inverse")
+KEYWORDS = frozenset(
+    "import proc operation program let var if elif else while for in break continue return fail "
+    "assert try recover step parallel branch not and or true false none".split())
+"""Words that cannot name a binding, parameter or proc (some are only keywords in context)."""
 
 
 def literal_type(e: A.Expr) -> str | None:
@@ -140,6 +144,10 @@ class Checker:
     def error(self, message: str, span: A.Span, hint: str | None = None) -> None:
         self.errors.append(PLCheckError(message, span, hint))
 
+    def _name_ok(self, name: str, span: A.Span) -> None:
+        if name in KEYWORDS:
+            self.error(f"'{name}' is a keyword and cannot be used as a name", span)
+
     # -- driver -----------------------------------------------------------------------
     def run(self) -> list[PLCheckError]:
         procs: dict[str, A.ProcDef] = {}
@@ -184,7 +192,9 @@ class Checker:
         if p.result is not None:
             self._type(p.result, p.span)
         scope: dict[str, Binding] = {}
+        self._name_ok(p.name, p.span)
         for prm in p.params:
+            self._name_ok(prm.name, prm.span)
             if prm.name in scope:
                 self.error(f"duplicate parameter '{prm.name}'", prm.span)
             scope[prm.name] = Binding(prm.name, "param", prm.span, prm.type)
@@ -238,6 +248,7 @@ class Checker:
         return names
 
     def _declare(self, b: Binding) -> None:
+        self._name_ok(b.name, b.span)
         if not self.scopes:  # module level: a global
             self.defined_globals.add(b.name)
             return
@@ -307,6 +318,7 @@ class Checker:
         if lt is not None and lt != "list":
             self.error(f"for loops iterate over a list, not {lt}", s.iter.span)
         self.loops += 1
+        self._name_ok(s.var, s.span)
         self.scopes.append({s.var: Binding(s.var, "for", s.span)})
         self._block(s.body)
         self.scopes.pop()
@@ -336,6 +348,7 @@ class Checker:
 
     def _try(self, s: A.Try) -> None:
         self._block(s.body)
+        self._name_ok(s.err, s.span)
         self.scopes.append({s.err: Binding(s.err, "err", s.span)})
         self._block(s.recover)
         self.scopes.pop()

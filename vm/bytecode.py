@@ -62,6 +62,7 @@ class Op(IntEnum):
     PARALLEL = 40       # ( -- )                   arg: (branch start pcs, names, join pc)
     BRANCH_END = 41     # ( -- )                   ends the current branch task
     HALT = 42           # ( -- )                   ends the program
+    CHECK_VALUE = 43    # ( v -- v )               arg: (type, binding name)
 
 
 @dataclass
@@ -118,6 +119,8 @@ def _arg_text(op: Op, arg: Any, exe: Executable) -> str:
         return " ".join(f"{n or '_'}@{s}" for s, n in zip(starts, names, strict=True)) + f" join@{join}"
     if op == Op.CHECK_TYPE:
         return f"{arg[0]} {arg[1]}"
+    if op == Op.CHECK_VALUE:
+        return f"{arg[0]} ({arg[1]})"
     return str(arg)
 
 

@@ -155,13 +155,11 @@ class CodeGen:
             self._emit(Op.POP, None, s.span)
         elif t is A.Let:
             self._expr(s.value)  # type: ignore[union-attr]
+            if s.type not in (None, "any"):  # type: ignore[union-attr]
+                self._emit(Op.CHECK_VALUE, (s.type, s.name), s.span)  # type: ignore[union-attr]
             if fn.scopes:
                 slot = fn.new_slot()
                 fn.scopes[-1][s.name] = slot  # type: ignore[union-attr]
-                if s.type not in (None, "any"):  # type: ignore[union-attr]
-                    self._emit(Op.STORE_LOCAL, slot, s.span)
-                    self._emit(Op.CHECK_TYPE, (slot, s.type, s.name), s.span)  # type: ignore[union-attr]
-                    return
                 self._emit(Op.STORE_LOCAL, slot, s.span)
             else:
                 self._emit(Op.STORE_GLOBAL, self.globals[s.name], s.span)  # type: ignore[union-attr]

@@ -404,7 +404,12 @@ class Machine:
                     push(right)
                 elif op == 33:  # CHECK_TYPE
                     if not is_instance(locs[arg[0]], arg[1]):
-                        raise PLRuntimeError(f"'{arg[2]}' must be {arg[1]}, not {type_name(locs[arg[0]])}")
+                        err = PLRuntimeError(f"argument '{arg[2]}' of {frame.code.name} must be {arg[1]}, "
+                                             f"not {type_name(locs[arg[0]])}")
+                        if len(frames) > 1:  # report at the call
+                            caller = frames[-2]
+                            err.span = caller.code.spans[caller.pc - 1]
+                        raise err
                 elif op == 11:  # NEG
                     right = stack[-1]
                     if type(right) is bool:
@@ -494,6 +499,9 @@ class Machine:
                     frame.pc = pc
                     self._spawn(task, frame, arg)
                     return n + 1, _SUSPEND
+                elif op == 43:  # CHECK_VALUE
+                    if not is_instance(stack[-1], arg[0]):
+                        raise PLRuntimeError(f"'{arg[1]}' must be {arg[0]}, not {type_name(stack[-1])}")
                 elif op == 41 or op == 42:  # BRANCH_END, HALT
                     frame.pc = pc
                     return n + 1, _FINISH

@@ -1,0 +1,5 @@
+import "motion.pl"
+
+proc quadruple(x: number) -> number {
+    return double(double(x))
+}
