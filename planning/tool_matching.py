@@ -164,12 +164,20 @@ class _Matcher:
             self._fail(op, f"no {kind} model in the tooling db {'holds' if slot.kind == 'jig' else 'serves'} model '{slot.serves}'",
                        Missing(slot.kind, slot.serves, slot.jig_role))
 
-    def grasp(self, part: Part, gripper_model: str) -> Grasp | None:
-        """Recipe first, then the tooling db's grasp list, then one from the joint axes."""
+    def grasp(self, part: Part, gripper_model: str, sub_model: str | None = None) -> Grasp | None:
+        """Recipe first, then the tooling db's grasp list, then one from the joint axes.
+
+        With `sub_model` (a transfer), a grasp the db gives for the sub-assembly model is
+        relative to the sub-assembly origin (the assembly frame) and is re-expressed
+        relative to `part`, the anchor the transfer is described by.
+        """
+        g = next(g for g in self.db.grippers if g.model == gripper_model)
+        if sub_model is not None and g.grasps.get(sub_model):
+            pose = part.pose.inverse() * g.grasps[sub_model][0]
+            return Grasp(pose, pose, DEFAULT_APPROACH, g.io, "tooling")
         for r in self.recipes.for_part(part.model_name) if self.recipes else []:
             if r.gripper_model == gripper_model:
                 return Grasp(r.jig_grasp, r.assembly_grasp, r.approach_distance, r.io, "recipe")
-        g = next(g for g in self.db.grippers if g.model == gripper_model)
         if g.grasps.get(part.model_name):
             pose = g.grasps[part.model_name][0]
             return Grasp(pose, pose, DEFAULT_APPROACH, g.io, "tooling")
@@ -184,8 +192,9 @@ class _Matcher:
             models += [g.model for g in grippers_for(self.db, m)]
         if self.recipes:
             models += [r.gripper_model for r in self.recipes.for_part(part.model_name)]
+        sub_model = serves[0] if len(serves) > 1 else None
         for model in dict.fromkeys(models):
-            grasp = self.grasp(part, model)
+            grasp = self.grasp(part, model, sub_model)
             if grasp is not None:
                 op.grasps[model] = grasp
         self.slot(op, "gripper", Slot(f"gripper@{op.id}", "gripper", tuple(op.grasps), serves[0]))

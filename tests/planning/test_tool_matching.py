@@ -102,3 +102,20 @@ def test_recipe_with_unknown_gripper_model_is_bad_input() -> None:
     book.recipes[1].gripper_model = "schunk_egp"
     with pytest.raises(PlanningInputError, match=r"recipes\.json: recipes\[1\]\.gripper_model: unknown gripper model 'schunk_egp'"):
         check_recipes(book, F.tooling(), "recipes.json")
+
+
+def test_transfer_gripper_serving_the_subassembly_model_uses_its_grasp() -> None:
+    from fcm.pose import Pose
+
+    db = F.tooling()
+    sub_grasp = Pose.translation(0.1, 0.0, 0.06) * F.DOWN  # relative to the sub-assembly origin
+    db.grippers.append(Gripper(model="frame_gripper", serves=["A+B"], grasps={"A+B": [sub_grasp]}))
+    plan = match_tools(F.design(), F.sequence("CABD"), db, F.recipes())
+    transfer = next(o for o in plan.operations if o.kind == "transfer")
+    assert set(transfer.grasps) == {"frame_gripper", "robotiq_2f85"}
+    g = transfer.grasps["frame_gripper"]
+    anchor = F.design().part("A")
+    assert (anchor.pose * g.assembly_grasp).is_close(sub_grasp, 1e-12, 1e-12) and g.source == "tooling"
+    assert transfer.grasps["robotiq_2f85"].source == "recipe"
+    # a plain part pick never offers the sub-assembly gripper
+    assert "frame_gripper" not in next(o for o in plan.operations if o.kind == "pick").grasps
