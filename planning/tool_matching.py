@@ -156,12 +156,12 @@ class _Matcher:
         self.ops.append(op)
         return op
 
-    def slot(self, op: PlannedOp, role: str, slot: Slot) -> None:
+    def slot(self, op: PlannedOp, role: str, slot: Slot, why: str | None = None) -> None:
         self.slots[slot.id] = slot
         op.slots[role] = slot.id
         if not slot.models:
             kind = slot.kind.replace("_", " ")
-            self._fail(op, f"no {kind} model in the tooling db {'holds' if slot.kind == 'jig' else 'serves'} model '{slot.serves}'",
+            self._fail(op, why or f"no {kind} model in the tooling db {'holds' if slot.kind == 'jig' else 'serves'} model '{slot.serves}'",
                        Missing(slot.kind, slot.serves, slot.jig_role))
 
     def grasp(self, part: Part, gripper_model: str, sub_model: str | None = None) -> Grasp | None:
@@ -220,7 +220,12 @@ def match_tools(design: Design, sequence: AssemblySequence, db: ToolingDatabase,
         m.slot(op, "jig", Slot(f"input@{part.id}", "jig", models, part.model_name, "input"))
         last[part.id] = op.id
         input_slot[part.id] = op.slots["jig"]
-    for join in sequence.joins:
+    for i, join in enumerate(sequence.joins):
+        for role in ("base", "moving"):
+            node = getattr(join, role)
+            if node not in last or (node in labels and node not in holder):
+                raise PlanningInputError(f"sequence {sequence.notation}", f"joins[{i}].{role}: '{node}' is neither a part of "
+                                         f"design '{design.name}' nor a sub-assembly formed before")
         desc = f"join {join.label} = {'+'.join(join.parts)}, base {join.base}"
         start = [last[join.base], last[join.moving]]
         if join.base in holder:
@@ -262,7 +267,10 @@ def match_tools(design: Design, sequence: AssemblySequence, db: ToolingDatabase,
             for f in design.fasteners_of(joint_id):
                 ps = m.add_op("pick_screw", [], f.id, prev_screw, join, desc, fastener=f.id)
                 drivers = [s for s in screwdrivers_for(db, f.model) if s.max_torque >= f.torque]
-                m.slot(ps, "screwdriver", Slot(f"screwdriver@{f.id}", "screwdriver", tuple(s.model for s in drivers), f.model))
+                weak = [s.model for s in screwdrivers_for(db, f.model) if s.max_torque < f.torque]
+                why = f"no screwdriver model in the tooling db drives '{f.model}' at {f.torque:g} N m " \
+                      f"({', '.join(weak)} too weak)" if weak and not drivers else None
+                m.slot(ps, "screwdriver", Slot(f"screwdriver@{f.id}", "screwdriver", tuple(s.model for s in drivers), f.model), why)
                 holders = {s.holder for s in drivers}
                 feeders = [x.model for h in sorted(holders) for x in feeders_for(db, f.model, h)]
                 if drivers:

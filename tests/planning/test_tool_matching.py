@@ -119,3 +119,19 @@ def test_transfer_gripper_serving_the_subassembly_model_uses_its_grasp() -> None
     assert transfer.grasps["robotiq_2f85"].source == "recipe"
     # a plain part pick never offers the sub-assembly gripper
     assert "frame_gripper" not in next(o for o in plan.operations if o.kind == "pick").grasps
+
+
+def test_screwdriver_too_weak_for_the_torque() -> None:
+    d = F.design()
+    d.fasteners[0].torque = 9.0
+    with pytest.raises(ToolMatchError) as info:
+        match_tools(d, F.sequence("ABDC"), F.tooling(), F.recipes())
+    assert info.value.reason == ("op8 pick_screw s1 (join D = A+B, base A): no screwdriver model in the tooling db "
+                                 "drives 'M5x10' at 9 N m (likratec_eh2_r1030a too weak)")
+
+
+def test_sequence_naming_unknown_nodes_is_bad_input() -> None:
+    seq = F.sequence("ABDC")
+    seq.joins[1].moving = "Z"
+    with pytest.raises(PlanningInputError, match=r"sequence ABDC: joins\[1\]\.moving: 'Z' is neither a part"):
+        match_tools(F.design(), seq, F.tooling(), F.recipes())
