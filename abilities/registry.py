@@ -191,6 +191,8 @@ _TABLE: tuple[Ability, ...] = (
        "Collision-free joint trajectory (list of joint positions [rad]) moving the tool of `robot` to `target` (cell frame, [m])."),
     _a("plan_linear", "motion_planner", "state: state, robot: str, target: pose", "trajectory",
        "Straight-line Cartesian trajectory of the tool of `robot` to `target` (cell frame, [m])."),
+    _a("plan_joints", "motion_planner", "state: state, robot: str, joints: list", "trajectory",
+       "Collision-free joint trajectory of `robot` to the joint positions `joints` (6 values [rad])."),
     # robot controller
     _a("execute_trajectory", "robot_controller", "robot: str, trajectory: trajectory", "none",
        "Interpolate and execute `trajectory` (joint positions [rad]) on `robot`.", 1.0),
