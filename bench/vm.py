@@ -1,0 +1,157 @@
+"""VM throughput: instructions per second on compute loops, next to a minimal reference
+dispatch loop (same instruction encoding, same loop, no frames/tasks/budget/spans)
+measured in the same run.
+
+    python bench/vm.py [--json] [--n N]
+
+Goals: ours >= 40% of the reference and > 4 M instr/s.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+# this file is bench/vm.py: keep its folder off sys.path so `vm` is the package
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
+
+from vm.backend import NullBackend  # noqa: E402
+from vm.bytecode import Executable  # noqa: E402
+from vm.machine import Machine  # noqa: E402
+from vm.run import compile_source  # noqa: E402
+
+PROGRAMS = {
+    "while_sum": """
+program "bench" {{
+    var i = 0
+    var s = 0
+    while i < {n} {{
+        s = s + i % 7
+        i = i + 1
+    }}
+    print(s)
+}}
+""",
+    "for_range": """
+var s = 0
+for i in range({n}) {{
+    s += i * 2 - 1
+}}
+print(s)
+""",
+    "proc_calls": """
+proc f(a: int, b: int) -> int {{
+    return a + b
+}}
+var i = 0
+var s = 0
+while i < {n} {{
+    s = f(s, i) % 1000
+    i = i + 1
+}}
+print(s)
+""",
+}
+
+
+def reference_loop(code: list[tuple[int, Any]], nlocals: int) -> int:
+    """A minimal stack-machine dispatch loop over the same instruction tuples: only the
+    opcodes the while_sum loop uses, no frames, tasks, budget or error handling."""
+    LOAD_LOCAL, LOAD_CONST, STORE_LOCAL, JUMP_IF_FALSE = 1, 0, 2, 20  # noqa: N806
+    ADD, LT, JUMP, MOD, POP, CALL_BUILTIN, HALT = 6, 15, 19, 10, 5, 30, 42  # noqa: N806
+    locs: list[Any] = [None] * nlocals
+    glob: list[Any] = [None] * 8
+    stack: list[Any] = []
+    push, pop = stack.append, stack.pop
+    pc = 0
+    count = 0
+    while True:
+        op, arg = code[pc]
+        pc += 1
+        count += 1
+        if op == LOAD_LOCAL:
+            push(locs[arg])
+        elif op == LOAD_CONST:
+            push(arg)
+        elif op == STORE_LOCAL:
+            locs[arg] = pop()
+        elif op == JUMP_IF_FALSE:
+            if not pop():
+                pc = arg
+        elif op == ADD:
+            b = pop()
+            stack[-1] = stack[-1] + b
+        elif op == LT:
+            b = pop()
+            stack[-1] = stack[-1] < b
+        elif op == JUMP:
+            pc = arg
+        elif op == MOD:
+            b = pop()
+            stack[-1] = stack[-1] % b
+        elif op == 3:  # LOAD_GLOBAL
+            push(glob[arg[0]])
+        elif op == 4:  # STORE_GLOBAL
+            glob[arg] = pop()
+        elif op == POP:
+            pop()
+        elif op == CALL_BUILTIN:
+            del stack[-arg[1]:]
+            push(None)
+        elif op == HALT:
+            return count
+
+
+def run_ours(exe: Executable) -> tuple[int, float]:
+    m = Machine(exe, NullBackend(), out=io.StringIO(), max_instructions=10**10)
+    t = time.perf_counter()
+    r = m.run()
+    dt = time.perf_counter() - t
+    if r.status != "completed":
+        raise SystemExit(f"benchmark program failed: {r.error}")
+    return r.instructions, dt
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--n", type=int, default=300_000, help="loop iterations")
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args(argv)
+    metrics: dict[str, float] = {}
+    for name, src in PROGRAMS.items():
+        exe = compile_source(src.format(n=args.n), f"<{name}>")
+        best = min((run_ours(exe) for _ in range(args.repeat)), key=lambda r: r[1])
+        metrics[f"{name}_instr_per_s"] = best[0] / best[1]
+        if name == "while_sum":
+            ours_ips = best[0] / best[1]
+            code = exe.main.instrs
+            ref_best = min(_time_ref(code, exe.main.nlocals) for _ in range(args.repeat))
+            ref_ips = ref_best[0] / ref_best[1]
+            if ref_best[0] != best[0]:
+                raise SystemExit(f"reference executed {ref_best[0]} instructions, ours {best[0]}")
+    metrics["instr_per_s"] = ours_ips
+    metrics["ratio_to_reference"] = ours_ips / ref_ips
+    anchors = {"reference_dispatch_instr_per_s": ref_ips}
+    goals = {"ratio_to_reference": ">= 0.40", "instr_per_s": ">= 4e6"}
+    for k, v in metrics.items():
+        print(f"{k:32s} {v:14,.3f}" if "ratio" in k else f"{k:32s} {v / 1e6:10.2f} M/s")
+    print(f"{'reference_dispatch_instr_per_s':32s} {ref_ips / 1e6:10.2f} M/s")
+    if args.json:
+        print(json.dumps({"name": "vm", "metrics": metrics, "anchors": anchors, "goals": goals}))
+    return 0
+
+
+def _time_ref(code: list[tuple[int, Any]], nlocals: int) -> tuple[int, float]:
+    t = time.perf_counter()
+    count = reference_loop(code, nlocals)
+    return count, time.perf_counter() - t
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
