@@ -4,7 +4,7 @@ The state space is the robot's 6 joints within its limits; motions are validated
 discrete motion validator every `resolution` [rad] of joint-space (Euclidean) distance.
 Before sampling, the straight segment start-goal is checked at the same resolution
 (`try_direct`); a found path is simplified (OMPL PathSimplifier, shortcutting and vertex
-reduction) within `simplify_time`.
+reduction), one pass each.
 """
 
 from __future__ import annotations
@@ -73,13 +73,22 @@ def _bisection_order(n: int) -> list[int]:
 
 def plan_joint_path(valid: Callable[[np.ndarray], bool], start: np.ndarray, goals: list[np.ndarray],
                     limits: np.ndarray, planner: str, timeout: float, resolution: float,
-                    simplify_time: float, try_direct: bool = True, simplify: bool = True) -> JointPlanResult:
-    """A valid joint path from `start` to one of `goals` (closest first), or `path=None`."""
+                    try_direct: bool = True, simplify: bool = True,
+                    planner_range: float = 0.0, via: list[np.ndarray] | None = None) -> JointPlanResult:
+    """A valid joint path from `start` to one of `goals` (closest first), or `path=None`.
+    `planner_range` [rad]: the planner's maximum extension (0: OMPL's default, 20% of the
+    space's extent). With `try_direct`, the straight segment to each goal is tried first, then
+    the two segments through each of `via` (e.g. the robot's home), before OMPL samples."""
     t0 = time.perf_counter()
     if try_direct:
-        for g in goals[:1]:
+        for g in goals:
             if segment_valid(valid, start, g, resolution):
                 return JointPlanResult(np.vstack([start, g]), time.perf_counter() - t0, True)
+        for v in via or []:
+            if valid(v) and segment_valid(valid, start, v, resolution):
+                for g in goals:
+                    if segment_valid(valid, v, g, resolution):
+                        return JointPlanResult(np.vstack([start, v, g]), time.perf_counter() - t0, True)
     space = ob.RealVectorStateSpace(6)
     bounds = ob.RealVectorBounds(6)
     for i, (lo, hi) in enumerate(limits):
@@ -107,12 +116,18 @@ def plan_joint_path(valid: Callable[[np.ndarray], bool], start: np.ndarray, goal
     ss.setGoal(gs)
     if planner not in PLANNERS:
         raise ValueError(f"planner '{planner}' is not available; available: {', '.join(PLANNERS)}")
-    ss.setPlanner(PLANNERS[planner](si))
+    p = PLANNERS[planner](si)
+    if planner_range > 0 and hasattr(p, "setRange"):
+        p.setRange(planner_range)
+    ss.setPlanner(p)
     solved = ss.solve(max(1e-3, timeout - (time.perf_counter() - t0)))
     if not solved or not ss.haveExactSolutionPath():
         return JointPlanResult(None, time.perf_counter() - t0, False)
+    sol = ss.getSolutionPath()
     if simplify:
-        ss.simplifySolution(simplify_time)
-    p = ss.getSolutionPath()
-    path = np.array([[p.getState(k)[i] for i in range(6)] for k in range(p.getStateCount())])
+        ps = og.PathSimplifier(si)
+        ps.reduceVertices(sol)
+        ps.shortcutPath(sol) if hasattr(ps, "shortcutPath") else ps.ropeShortcutPath(sol)
+        ps.reduceVertices(sol)
+    path = np.array([[sol.getState(k)[i] for i in range(6)] for k in range(sol.getStateCount())])
     return JointPlanResult(path, time.perf_counter() - t0, False)

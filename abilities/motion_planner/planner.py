@@ -29,10 +29,12 @@ from fcm.pose import Pose
 class PlannerOptions:
     """How the planner plans.
 
-    `planner`: an OMPL geometric planner name (RRTConnect by default). `timeout` [s] per query.
+    `planner`: an OMPL geometric planner name (RRTConnect by default); `range` [rad] its
+    maximum extension (0: OMPL's default). `timeout` [s] per query.
     `resolution` [rad]: joint-space distance between collision-checked states on every motion.
-    `try_direct`: check the straight joint segment before sampling. `simplify_time` [s]: OMPL
-    path simplification budget (0 or `simplify=False` to skip). `naive_collision`: test every
+    `try_direct`: check the straight joint segment to each goal, then through home, before
+    sampling. `simplify`: one pass of OMPL's PathSimplifier (vertex reduction, shortcutting,
+    vertex reduction). `naive_collision`: test every
     object pair with no broad phase (the bench baseline). `linear_step` [m] and
     `linear_angle_step` [rad]: TCP interpolation of linear moves; `linear_max_joint_step`
     [rad]: the largest joint change allowed between two linear waypoints (continuity).
@@ -40,11 +42,11 @@ class PlannerOptions:
     """
 
     planner: str = "RRTConnect"
+    range: float = 0.0
     timeout: float = 2.0
     resolution: float = 0.02
     try_direct: bool = True
     simplify: bool = True
-    simplify_time: float = 0.02
     naive_collision: bool = False
     linear_step: float = 0.005
     linear_angle_step: float = 0.05
@@ -191,8 +193,9 @@ class MotionPlanner:
                  target: Pose | tuple[float, ...], t0: float) -> Trajectory:
         o = self.options
         res = plan_joint_path(self._validator(world), q0, goals, self._robot(robot_id).limits, o.planner,
-                              o.timeout - (time.perf_counter() - t0), o.resolution, o.simplify_time,
-                              try_direct=o.try_direct, simplify=o.simplify and o.simplify_time > 0)
+                              o.timeout - (time.perf_counter() - t0), o.resolution,
+                              try_direct=o.try_direct, simplify=o.simplify, planner_range=o.range,
+                              via=[self._robot(robot_id).home])
         if res.path is None:
             raise NoPlan(robot_id, target, time.perf_counter() - t0, f"{o.planner} found no path within {o.timeout:.3f} s")
         self.last_path = res.path

@@ -131,21 +131,41 @@ class CollisionWorld:
         names = [m.name for m in self.moving]
         self.self_pairs = [(a, b) for a, b in combinations(range(len(self.moving)), 2)
                            if _pair(names[a], names[b]) not in self.allowed]
-        # one broad-phase manager per distinct set of allowed static partners
-        self._managers: list[tuple[fcl.DynamicAABBTreeCollisionManager, list[int]]] = []
+        # broad phase: moving objects grouped by their set of allowed static partners, one
+        # manager pair (moving group, static objects they may hit) per group; self-collision:
+        # each moving object against a manager of the later objects it may hit
+        self._req = fcl.CollisionRequest()
+        self._hit = False
+        self._moving_mgrs: list[fcl.DynamicAABBTreeCollisionManager] = []
+        self._world_checks: list[tuple[fcl.DynamicAABBTreeCollisionManager, fcl.DynamicAABBTreeCollisionManager]] = []
         groups: dict[frozenset[str], list[int]] = {}
         for i, m in enumerate(self.moving):
             excluded = frozenset(n for n, _o in self.static if _pair(m.name, n) in self.allowed)
             groups.setdefault(excluded, []).append(i)
         for excluded, members in groups.items():
-            mgr = fcl.DynamicAABBTreeCollisionManager()
             objs = [o for n, o in self.static if n not in excluded]
             if objs:
-                mgr.registerObjects(objs)
-                mgr.setup()
-                self._managers.append((mgr, members))
-        self._req = fcl.CollisionRequest()
+                self._world_checks.append((self._manager([self.moving[i].obj for i in members]), self._manager(objs)))
+        self._self_checks: list[tuple[fcl.CollisionObject, fcl.DynamicAABBTreeCollisionManager]] = []
+        for i, m in enumerate(self.moving):
+            later = [self.moving[j].obj for j in range(i + 1, len(self.moving)) if (i, j) in set(self.self_pairs)]
+            if later:
+                self._self_checks.append((m.obj, self._manager(later)))
         self.checks = 0
+
+    def _manager(self, objs: list[fcl.CollisionObject]) -> fcl.DynamicAABBTreeCollisionManager:
+        mgr = fcl.DynamicAABBTreeCollisionManager()
+        mgr.registerObjects(objs)
+        mgr.setup()
+        if any(o is m.obj for o in objs for m in self.moving):
+            self._moving_mgrs.append(mgr)
+        return mgr
+
+    def _narrow(self, o1: fcl.CollisionObject, o2: fcl.CollisionObject, _d: object) -> bool:
+        if fcl.collide(o1, o2, self._req, fcl.CollisionResult()):
+            self._hit = True
+            return True
+        return False
 
     def _add_static(self, name: str, shape: Shape, world: np.ndarray) -> None:
         self.static.append((name, _obj(shape, world)))
@@ -161,27 +181,22 @@ class CollisionWorld:
             m.obj.setTranslation(placement.translation)
 
     def is_valid(self, q: np.ndarray) -> bool:
-        """True when the moving robot at `q` [rad] touches nothing it may not (broad phase
-        per allowed-partner group, narrow phase on overlapping boxes, first hit stops)."""
+        """True when the moving robot at `q` [rad] touches nothing it may not (fcl broad
+        phase, narrow phase on overlapping bounding boxes, the first hit stops)."""
         self.checks += 1
         self.set_q(q)
-        req = self._req
-        for a, b in self.self_pairs:
-            if fcl.collide(self.moving[a].obj, self.moving[b].obj, req, fcl.CollisionResult()):
+        for mgr in self._moving_mgrs:
+            mgr.update()
+        self._hit = False
+        narrow = self._narrow
+        for mov, stat in self._world_checks:
+            mov.collide(stat, None, narrow)
+            if self._hit:
                 return False
-        hit = [False]
-
-        def narrow(o1: fcl.CollisionObject, o2: fcl.CollisionObject, _d: object) -> bool:
-            if fcl.collide(o1, o2, req, fcl.CollisionResult()):
-                hit[0] = True
-                return True
-            return False
-
-        for mgr, members in self._managers:
-            for i in members:
-                mgr.collide(self.moving[i].obj, None, narrow)
-                if hit[0]:
-                    return False
+        for obj, mgr in self._self_checks:
+            mgr.collide(obj, None, narrow)
+            if self._hit:
+                return False
         return True
 
     def is_valid_naive(self, q: np.ndarray) -> bool:
