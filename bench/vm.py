@@ -62,8 +62,8 @@ print(s)
 def reference_loop(code: list[tuple[int, Any]], nlocals: int) -> int:
     """A minimal stack-machine dispatch loop over the same instruction tuples: only the
     opcodes the while_sum loop uses, no frames, tasks, budget or error handling."""
-    LOAD_LOCAL, LOAD_CONST, STORE_LOCAL, JUMP_IF_FALSE = 1, 0, 2, 20  # noqa: N806
-    ADD, LT, JUMP, MOD, POP, CALL_BUILTIN, HALT = 6, 15, 19, 10, 5, 30, 42  # noqa: N806
+    LOAD_LOCAL, LOAD_CONST, STORE_LOCAL, JUMP_IF_FALSE = 1, 0, 2, 20
+    ADD, LT, JUMP, MOD, POP, CALL_BUILTIN, HALT = 6, 15, 19, 10, 5, 30, 42
     locs: list[Any] = [None] * nlocals
     glob: list[Any] = [None] * 8
     stack: list[Any] = []

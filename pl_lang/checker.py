@@ -9,11 +9,11 @@ on literals (`1 + "a"`, `if 3 { }`, `move_to(robot: 5)` where robot is a str).
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from abilities.registry import REGISTRY, PL_TYPES, AbilityParam, AbilityRegistry
+from abilities.registry import PL_TYPES, REGISTRY, AbilityParam, AbilityRegistry
 from pl_lang import ast as A
 from pl_lang.builtins import BUILTINS
 from pl_lang.errors import PLCheckError, PLCheckErrors, did_you_mean
@@ -134,7 +134,7 @@ class Checker:
         self.in_proc = False
         self.in_branch = False
         self.top_level = False
-        self._stmt = {
+        self._stmt: dict[type, Callable[[Any], None]] = {
             A.Let: self._let, A.Assign: self._assign, A.ExprStmt: self._expr_stmt, A.If: self._if,
             A.While: self._while, A.For: self._for, A.Break: self._break, A.Continue: self._break,
             A.Return: self._return, A.Fail: self._fail, A.Assert: self._assert, A.Try: self._try,

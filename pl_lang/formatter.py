@@ -69,38 +69,37 @@ def _prec(e: A.Expr) -> int:
 
 def expr(e: A.Expr) -> str:
     """Canonical text of an expression."""
-    t = type(e)
-    if t is A.Num:
-        return fmt_num(e)  # type: ignore[arg-type]
-    if t is A.Str:
-        return quote(e.value)  # type: ignore[union-attr]
-    if t is A.Bool:
-        return "true" if e.value else "false"  # type: ignore[union-attr]
-    if t is A.NoneLit:
+    if isinstance(e, A.Num):
+        return fmt_num(e)
+    if isinstance(e, A.Str):
+        return quote(e.value)
+    if isinstance(e, A.Bool):
+        return "true" if e.value else "false"
+    if isinstance(e, A.NoneLit):
         return "none"
-    if t is A.Name:
-        return e.id  # type: ignore[union-attr]
-    if t is A.ListExpr:
-        return "[" + ", ".join(expr(x) for x in e.items) + "]"  # type: ignore[union-attr]
-    if t is A.RecordExpr:
-        return "{" + ", ".join(f"{k}: {expr(v)}" for k, v in e.fields) + "}"  # type: ignore[union-attr]
-    if t is A.Unary:
-        u: A.Unary = e  # type: ignore[assignment]
+    if isinstance(e, A.Name):
+        return e.id
+    if isinstance(e, A.ListExpr):
+        return "[" + ", ".join(expr(x) for x in e.items) + "]"
+    if isinstance(e, A.RecordExpr):
+        return "{" + ", ".join(f"{k}: {expr(v)}" for k, v in e.fields) + "}"
+    if isinstance(e, A.Unary):
+        u = e
         need = 3 if u.op == "not" else 7
         inner = _wrap(u.operand, need)
         return f"not {inner}" if u.op == "not" else f"-{inner}"
-    if t is A.Binary:
-        b: A.Binary = e  # type: ignore[assignment]
+    if isinstance(e, A.Binary):
+        b = e
         p = _PREC[b.op]
         if p == 4:  # comparisons do not chain
             return f"{_wrap(b.left, 5)} {b.op} {_wrap(b.right, 5)}"
         return f"{_wrap(b.left, p)} {b.op} {_wrap(b.right, p + 1)}"
-    if t is A.Index:
-        return f"{_wrap(e.obj, 8)}[{expr(e.index)}]"  # type: ignore[union-attr]
-    if t is A.Field:
-        return f"{_wrap(e.obj, 8)}.{e.name}"  # type: ignore[union-attr]
-    if t is A.Call:
-        c: A.Call = e  # type: ignore[assignment]
+    if isinstance(e, A.Index):
+        return f"{_wrap(e.obj, 8)}[{expr(e.index)}]"
+    if isinstance(e, A.Field):
+        return f"{_wrap(e.obj, 8)}.{e.name}"
+    if isinstance(e, A.Call):
+        c = e
         args = [expr(a) for a in c.args] + [f"{k.name}: {expr(k.value)}" for k in c.kwargs]
         return f"{c.func}(" + ", ".join(args) + ")"
     raise TypeError(f"not an expression: {e!r}")
@@ -158,29 +157,28 @@ class Formatter:
 
     def item(self, s: A.Item, ind: int) -> None:
         o = self.out
-        t = type(s)
         ln = s.span.line
-        if t is A.Import:
-            o.add(ind, f"import {quote(s.path)}", ln)  # type: ignore[union-attr]
-        elif t is A.ProcDef:
-            p: A.ProcDef = s  # type: ignore[assignment]
+        if isinstance(s, A.Import):
+            o.add(ind, f"import {quote(s.path)}", ln)
+        elif isinstance(s, A.ProcDef):
+            p = s
             params = ", ".join(
                 prm.name + (f": {prm.type}" if prm.type else "") + (f" = {expr(prm.default)}" if prm.default is not None else "")
                 for prm in p.params)
             res = f" -> {p.result}" if p.result else ""
             self.block(f"{p.kind} {p.name}({params}){res}", p.body, ind, ln)
-        elif t is A.Program:
-            self.block(f"program {quote(s.name)}", s.body, ind, ln)  # type: ignore[union-attr]
-        elif t is A.Let:
-            lt: A.Let = s  # type: ignore[assignment]
+        elif isinstance(s, A.Program):
+            self.block(f"program {quote(s.name)}", s.body, ind, ln)
+        elif isinstance(s, A.Let):
+            lt = s
             typ = f": {lt.type}" if lt.type else ""
             o.add(ind, f"{'var' if lt.mutable else 'let'} {lt.name}{typ} = {expr(lt.value)}", ln)
-        elif t is A.Assign:
-            o.add(ind, f"{s.name} {s.op} {expr(s.value)}", ln)  # type: ignore[union-attr]
-        elif t is A.ExprStmt:
-            o.add(ind, expr(s.expr), ln)  # type: ignore[union-attr]
-        elif t is A.If:
-            f: A.If = s  # type: ignore[assignment]
+        elif isinstance(s, A.Assign):
+            o.add(ind, f"{s.name} {s.op} {expr(s.value)}", ln)
+        elif isinstance(s, A.ExprStmt):
+            o.add(ind, expr(s.expr), ln)
+        elif isinstance(s, A.If):
+            f = s
             for i, (cond, body) in enumerate(f.branches):
                 if i == 0:
                     self.block(f"if {expr(cond)}", body, ind, ln, tail=False)
@@ -191,30 +189,30 @@ class Formatter:
                 self.block("} else", f.orelse, ind, f.orelse.span.line, tail=False)
                 last = f.orelse
             o.add(ind, "}", last.span.end_line, True)
-        elif t is A.While:
-            self.block(f"while {expr(s.cond)}", s.body, ind, ln)  # type: ignore[union-attr]
-        elif t is A.For:
-            self.block(f"for {s.var} in {expr(s.iter)}", s.body, ind, ln)  # type: ignore[union-attr]
-        elif t is A.Break:
+        elif isinstance(s, A.While):
+            self.block(f"while {expr(s.cond)}", s.body, ind, ln)
+        elif isinstance(s, A.For):
+            self.block(f"for {s.var} in {expr(s.iter)}", s.body, ind, ln)
+        elif isinstance(s, A.Break):
             o.add(ind, "break", ln)
-        elif t is A.Continue:
+        elif isinstance(s, A.Continue):
             o.add(ind, "continue", ln)
-        elif t is A.Return:
-            v = s.value  # type: ignore[union-attr]
+        elif isinstance(s, A.Return):
+            v = s.value
             o.add(ind, "return" if v is None else f"return {expr(v)}", ln)
-        elif t is A.Fail:
-            o.add(ind, f"fail {expr(s.message)}", ln)  # type: ignore[union-attr]
-        elif t is A.Assert:
-            a: A.Assert = s  # type: ignore[assignment]
+        elif isinstance(s, A.Fail):
+            o.add(ind, f"fail {expr(s.message)}", ln)
+        elif isinstance(s, A.Assert):
+            a = s
             o.add(ind, f"assert {expr(a.cond)}" + (f", {expr(a.message)}" if a.message is not None else ""), ln)
-        elif t is A.Try:
-            tr: A.Try = s  # type: ignore[assignment]
+        elif isinstance(s, A.Try):
+            tr = s
             self.block("try", tr.body, ind, ln, tail=False)
             self.block(f"}} recover ({tr.err})", tr.recover, ind, tr.recover.span.line)
-        elif t is A.Step:
-            self.block(f"step {expr(s.name)}", s.body, ind, ln)  # type: ignore[union-attr]
-        elif t is A.Parallel:
-            par: A.Parallel = s  # type: ignore[assignment]
+        elif isinstance(s, A.Step):
+            self.block(f"step {expr(s.name)}", s.body, ind, ln)
+        elif isinstance(s, A.Parallel):
+            par = s
             o.add(ind, "parallel {", ln)
             for br in par.branches:
                 head = "branch" + (f" {quote(br.name)}" if br.name is not None else "")

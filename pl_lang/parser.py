@@ -48,7 +48,7 @@ class _ToAst(Transformer[Token, Any]):
     def _sp(self, x: Any) -> A.Span:
         if isinstance(x, Token):
             return _tspan(self.file, x)
-        return x.span  # type: ignore[no-any-return]
+        return x.span
 
     def _join(self, a: Any, b: Any) -> A.Span:
         return self._sp(a).to(self._sp(b))
@@ -154,7 +154,7 @@ class _ToAst(Transformer[Token, Any]):
         return A.Branch(name, c[2], self._join(c[0], c[1] if c[1] is not None else c[0]))
 
     # -- expressions ------------------------------------------------------------------
-    def _bin(op: str) -> Any:  # type: ignore[misc]  # noqa: N805
+    def _bin(op: str) -> Any:  # type: ignore[misc]
         def f(self: _ToAst, c: list[Any]) -> A.Binary:
             return A.Binary(op, c[0], c[1], c[0].span.to(c[1].span))
         return f
@@ -255,12 +255,10 @@ def _convert(e: UnexpectedInput, file: str, text: str) -> PLSyntaxError:
             lines = text.splitlines() or [""]
             line, col = len(lines), len(lines[-1]) + 1
         what = _describe_token(tok)
-        if tok.type == "_NL":
-            # report at the end of the line the statement was on
-            col = col if col > 0 else 1
     elif isinstance(e, UnexpectedCharacters):
         expected = set(e.allowed or ())
-        what = f"character '{text[e.pos_in_stream]}'" if 0 <= e.pos_in_stream < len(text) else "character"
+        pos = e.pos_in_stream if e.pos_in_stream is not None else -1
+        what = f"character '{text[pos]}'" if 0 <= pos < len(text) else "character"
     elif isinstance(e, UnexpectedEOF):
         expected = set(e.expected)
         what = "end of file"

@@ -16,13 +16,13 @@ from pathlib import Path
 
 import pytest
 
+from pl_lang.checker import check
 from pl_lang.errors import PLCheckErrors, PLError
 from pl_lang.formatter import format_source
 from pl_lang.loader import load_source
 from pl_lang.parser import parse
 from vm.backend import NullBackend
 from vm.codegen import compile_unit
-from pl_lang.checker import check
 from vm.machine import Machine
 
 ROOT = Path(__file__).parent / "pl"

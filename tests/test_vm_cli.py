@@ -8,8 +8,15 @@ from pathlib import Path
 import pytest
 
 from compiler.cli import main as plc_main
-from vm.backends import BACKENDS, LAZY_BACKENDS, UnknownBackend, available, get_factory, register_backend
 from vm.backend import NullBackend
+from vm.backends import (
+    BACKENDS,
+    LAZY_BACKENDS,
+    UnknownBackend,
+    available,
+    get_factory,
+    register_backend,
+)
 from vm.cli import main as plvm_main
 
 PROGRAM = """\

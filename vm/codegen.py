@@ -8,6 +8,7 @@ are evaluated in parameter order. The code assumes the checker accepted the unit
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -149,127 +150,126 @@ class CodeGen:
     def _stmt(self, s: A.Stmt) -> None:
         fn = self.fn
         assert fn is not None
-        t = type(s)
-        if t is A.ExprStmt:
-            self._expr(s.expr)  # type: ignore[union-attr]
+        if isinstance(s, A.ExprStmt):
+            self._expr(s.expr)
             self._emit(Op.POP, None, s.span)
-        elif t is A.Let:
-            self._expr(s.value)  # type: ignore[union-attr]
-            if s.type not in (None, "any"):  # type: ignore[union-attr]
-                self._emit(Op.CHECK_VALUE, (s.type, s.name), s.span)  # type: ignore[union-attr]
+        elif isinstance(s, A.Let):
+            self._expr(s.value)
+            if s.type not in (None, "any"):
+                self._emit(Op.CHECK_VALUE, (s.type, s.name), s.span)
             if fn.scopes:
                 slot = fn.new_slot()
-                fn.scopes[-1][s.name] = slot  # type: ignore[union-attr]
+                fn.scopes[-1][s.name] = slot
                 self._emit(Op.STORE_LOCAL, slot, s.span)
             else:
-                self._emit(Op.STORE_GLOBAL, self.globals[s.name], s.span)  # type: ignore[union-attr]
-        elif t is A.Assign:
-            if s.op != "=":  # type: ignore[union-attr]
-                self._load(s.name, s.span)  # type: ignore[union-attr]
-                self._expr(s.value)  # type: ignore[union-attr]
-                self._emit(_BINOPS[s.op[0]], None, s.span)  # type: ignore[union-attr]
+                self._emit(Op.STORE_GLOBAL, self.globals[s.name], s.span)
+        elif isinstance(s, A.Assign):
+            if s.op != "=":
+                self._load(s.name, s.span)
+                self._expr(s.value)
+                self._emit(_BINOPS[s.op[0]], None, s.span)
             else:
-                self._expr(s.value)  # type: ignore[union-attr]
-            self._store(s.name, s.span)  # type: ignore[union-attr]
-        elif t is A.If:
+                self._expr(s.value)
+            self._store(s.name, s.span)
+        elif isinstance(s, A.If):
             ends: list[int] = []
-            for cond, body in s.branches:  # type: ignore[union-attr]
+            for cond, body in s.branches:
                 self._expr(cond)
                 jf = self._emit(Op.JUMP_IF_FALSE, None, cond.span)
                 self._block(body)
                 ends.append(self._emit(Op.JUMP, None, body.span))
                 self.code.patch(jf, self._here())
-            if s.orelse is not None:  # type: ignore[union-attr]
-                self._block(s.orelse)  # type: ignore[union-attr]
+            if s.orelse is not None:
+                self._block(s.orelse)
             for j in ends:
                 self.code.patch(j, self._here())
-        elif t is A.While:
+        elif isinstance(s, A.While):
             top = self._here()
-            self._expr(s.cond)  # type: ignore[union-attr]
+            self._expr(s.cond)
             jf = self._emit(Op.JUMP_IF_FALSE, None, s.span)
             loop = _Loop(top, blocks=len(fn.blocks))
             fn.loops.append(loop)
-            self._block(s.body)  # type: ignore[union-attr]
+            self._block(s.body)
             fn.loops.pop()
             self._emit(Op.JUMP, top, s.span)
             self._finish_loop(loop, jf)
-        elif t is A.For:
-            self._expr(s.iter)  # type: ignore[union-attr]
-            self._emit(Op.GET_ITER, None, s.iter.span)  # type: ignore[union-attr]
+        elif isinstance(s, A.For):
+            self._expr(s.iter)
+            self._emit(Op.GET_ITER, None, s.iter.span)
             top = self._emit(Op.FOR_ITER, None, s.span)
             fn.scopes.append({})
             slot = fn.new_slot()
-            fn.scopes[-1][s.var] = slot  # type: ignore[union-attr]
+            fn.scopes[-1][s.var] = slot
             self._emit(Op.STORE_LOCAL, slot, s.span)
             loop = _Loop(top, is_for=True, blocks=len(fn.blocks))
             fn.loops.append(loop)
-            self._block(s.body)  # type: ignore[union-attr]
+            self._block(s.body)
             fn.loops.pop()
             fn.scopes.pop()
             self._emit(Op.JUMP, top, s.span)
             self._finish_loop(loop, top)
-        elif t is A.Break or t is A.Continue:
+        elif isinstance(s, A.Break | A.Continue):
             loop = fn.loops[-1]
             self._close_blocks(loop.blocks, s.span)
-            if t is A.Continue:
+            if isinstance(s, A.Continue):
                 self._emit(Op.JUMP, loop.continue_pc, s.span)
             else:
                 if loop.is_for:
                     self._emit(Op.POP, None, s.span)
                 loop.breaks.append(self._emit(Op.JUMP, None, s.span))
-        elif t is A.Return:
-            if s.value is None:  # type: ignore[union-attr]
+        elif isinstance(s, A.Return):
+            if s.value is None:
                 self._emit(Op.LOAD_CONST, None, s.span)
             else:
-                self._expr(s.value)  # type: ignore[union-attr]
+                self._expr(s.value)
             self._close_blocks(0, s.span)
             self._emit(Op.RETURN, None, s.span)
-        elif t is A.Fail:
-            self._expr(s.message)  # type: ignore[union-attr]
+        elif isinstance(s, A.Fail):
+            self._expr(s.message)
             self._emit(Op.FAIL, None, s.span)
-        elif t is A.Assert:
-            self._expr(s.cond)  # type: ignore[union-attr]
-            if s.message is None:  # type: ignore[union-attr]
+        elif isinstance(s, A.Assert):
+            self._expr(s.cond)
+            if s.message is None:
                 self._emit(Op.LOAD_CONST, "assertion failed", s.span)
             else:
-                self._expr(s.message)  # type: ignore[union-attr]
+                self._expr(s.message)
             self._emit(Op.ASSERT, None, s.span)
-        elif t is A.Try:
+        elif isinstance(s, A.Try):
             tb = self._emit(Op.TRY_BEGIN, None, s.span)
             fn.blocks.append(Op.TRY_END)
-            self._block(s.body)  # type: ignore[union-attr]
+            self._block(s.body)
             fn.blocks.pop()
-            self._emit(Op.TRY_END, None, s.body.span)  # type: ignore[union-attr]
+            self._emit(Op.TRY_END, None, s.body.span)
             j = self._emit(Op.JUMP, None, s.span)
             self.code.patch(tb, self._here())
             fn.scopes.append({})
             slot = fn.new_slot()
-            fn.scopes[-1][s.err] = slot  # type: ignore[union-attr]
+            fn.scopes[-1][s.err] = slot
             self._emit(Op.STORE_LOCAL, slot, s.span)
-            self._block(s.recover)  # type: ignore[union-attr]
+            self._block(s.recover)
             fn.scopes.pop()
             self.code.patch(j, self._here())
-        elif t is A.Step:
-            self._expr(s.name)  # type: ignore[union-attr]
+        elif isinstance(s, A.Step):
+            self._expr(s.name)
             self._emit(Op.STEP_BEGIN, None, s.span)
             fn.blocks.append(Op.STEP_END)
-            self._block(s.body)  # type: ignore[union-attr]
+            self._block(s.body)
             fn.blocks.pop()
-            self._emit(Op.STEP_END, None, s.body.span)  # type: ignore[union-attr]
-        elif t is A.Parallel:
+            self._emit(Op.STEP_END, None, s.body.span)
+        elif isinstance(s, A.Parallel):
             par = self._emit(Op.PARALLEL, None, s.span)
             starts: list[int] = []
             saved_loops, saved_blocks = fn.loops, fn.blocks
             fn.loops, fn.blocks = [], []
-            for br in s.branches:  # type: ignore[union-attr]
+            for br in s.branches:
                 starts.append(self._here())
                 self._block(br.body)
                 self._emit(Op.BRANCH_END, None, br.body.span)
             fn.loops, fn.blocks = saved_loops, saved_blocks
-            names = tuple(br.name for br in s.branches)  # type: ignore[union-attr]
+            names = tuple(br.name for br in s.branches)
             self.code.patch(par, (tuple(starts), names, self._here()))
         else:  # pragma: no cover - the grammar has no other statements
-            raise PLCheckError(f"cannot compile {t.__name__}", s.span)
+            raise PLCheckError(f"cannot compile {type(s).__name__}", s.span)
 
     def _finish_loop(self, loop: _Loop, exit_jump: int) -> None:
         end = self._here()
@@ -279,45 +279,44 @@ class CodeGen:
 
     # -- expressions ------------------------------------------------------------------
     def _expr(self, e: A.Expr) -> None:
-        t = type(e)
-        if t is A.Num:
-            self._emit(Op.LOAD_CONST, e.value, e.span)  # type: ignore[union-attr]
-        elif t is A.Str or t is A.Bool:
-            self._emit(Op.LOAD_CONST, e.value, e.span)  # type: ignore[union-attr]
-        elif t is A.NoneLit:
+        if isinstance(e, A.Num):
+            self._emit(Op.LOAD_CONST, e.value, e.span)
+        elif isinstance(e, A.Str | A.Bool):
+            self._emit(Op.LOAD_CONST, e.value, e.span)
+        elif isinstance(e, A.NoneLit):
             self._emit(Op.LOAD_CONST, None, e.span)
-        elif t is A.Name:
-            self._load(e.id, e.span)  # type: ignore[union-attr]
-        elif t is A.Binary:
-            op = e.op  # type: ignore[union-attr]
+        elif isinstance(e, A.Name):
+            self._load(e.id, e.span)
+        elif isinstance(e, A.Binary):
+            op = e.op
             if op in ("and", "or"):
-                self._logical(e)  # type: ignore[arg-type]
+                self._logical(e)
                 return
-            self._expr(e.left)  # type: ignore[union-attr]
-            self._expr(e.right)  # type: ignore[union-attr]
+            self._expr(e.left)
+            self._expr(e.right)
             self._emit(_BINOPS[op], None, e.span)
-        elif t is A.Unary:
-            self._expr(e.operand)  # type: ignore[union-attr]
-            self._emit(Op.NEG if e.op == "-" else Op.NOT, None, e.span)  # type: ignore[union-attr]
-        elif t is A.ListExpr:
-            for x in e.items:  # type: ignore[union-attr]
+        elif isinstance(e, A.Unary):
+            self._expr(e.operand)
+            self._emit(Op.NEG if e.op == "-" else Op.NOT, None, e.span)
+        elif isinstance(e, A.ListExpr):
+            for x in e.items:
                 self._expr(x)
-            self._emit(Op.BUILD_LIST, len(e.items), e.span)  # type: ignore[union-attr]
-        elif t is A.RecordExpr:
-            for _, v in e.fields:  # type: ignore[union-attr]
+            self._emit(Op.BUILD_LIST, len(e.items), e.span)
+        elif isinstance(e, A.RecordExpr):
+            for _, v in e.fields:
                 self._expr(v)
-            self._emit(Op.BUILD_RECORD, tuple(k for k, _ in e.fields), e.span)  # type: ignore[union-attr]
-        elif t is A.Index:
-            self._expr(e.obj)  # type: ignore[union-attr]
-            self._expr(e.index)  # type: ignore[union-attr]
+            self._emit(Op.BUILD_RECORD, tuple(k for k, _ in e.fields), e.span)
+        elif isinstance(e, A.Index):
+            self._expr(e.obj)
+            self._expr(e.index)
             self._emit(Op.INDEX, None, e.span)
-        elif t is A.Field:
-            self._expr(e.obj)  # type: ignore[union-attr]
-            self._emit(Op.FIELD, e.name, e.span)  # type: ignore[union-attr]
-        elif t is A.Call:
-            self._call(e)  # type: ignore[arg-type]
+        elif isinstance(e, A.Field):
+            self._expr(e.obj)
+            self._emit(Op.FIELD, e.name, e.span)
+        elif isinstance(e, A.Call):
+            self._call(e)
         else:  # pragma: no cover
-            raise PLCheckError(f"cannot compile {t.__name__}", e.span)
+            raise PLCheckError(f"cannot compile {type(e).__name__}", e.span)
 
     def _logical(self, e: A.Binary) -> None:
         """Strict, short-circuit `and`/`or`: both operands must be bool."""
@@ -345,7 +344,7 @@ class CodeGen:
             self.code.patch(j4, self._here())
         self.code.patch(j3, self._here())
 
-    def _bind(self, params: tuple[AbilityParam, ...] | tuple[A.Param, ...], c: A.Call) -> None:
+    def _bind(self, params: Sequence[AbilityParam | A.Param], c: A.Call) -> None:
         kw = {k.name: k.value for k in c.kwargs}
         for i, p in enumerate(params):
             if i < len(c.args):
@@ -369,16 +368,16 @@ class CodeGen:
         elif c.func in BUILTINS:
             b = BUILTINS[c.func]
             if b.variadic:
-                for a in c.args:
-                    self._expr(a)
+                for x in c.args:
+                    self._expr(x)
                 self._emit(Op.CALL_BUILTIN, (b, len(c.args)), c.span)
             else:
                 self._bind(b.params, c)
                 self._emit(Op.CALL_BUILTIN, (b, len(b.params)), c.span)
         elif c.func in self.registry:
-            a = self.registry[c.func]
-            self._bind(a.params, c)
-            self._emit(Op.CALL_ABILITY, (a, len(a.params)), c.span)
+            ability = self.registry[c.func]
+            self._bind(ability.params, c)
+            self._emit(Op.CALL_ABILITY, (ability, len(ability.params)), c.span)
         else:
             raise PLCheckError(f"unknown proc or ability '{c.func}'", c.span)
 

@@ -109,10 +109,10 @@ class Machine:
         if outcome == _SLICE_END:
             if self.executed > self.max_instructions:
                 frame = task.frames[-1]
-                err = PLRuntimeError(f"instruction budget of {self.max_instructions} exceeded",
-                                     frame.code.spans[max(0, frame.pc - 1)],
-                                     "raise it with --max-instructions, or look for an endless loop")
-                self._raise_in(task, err, catchable=False)
+                budget = PLRuntimeError(f"instruction budget of {self.max_instructions} exceeded",
+                                        frame.code.spans[max(0, frame.pc - 1)],
+                                        "raise it with --max-instructions, or look for an endless loop")
+                self._raise_in(task, budget, catchable=False)
                 return _SLICE_END
             self.ready.append(task)
         elif outcome == _SUSPEND:
@@ -295,7 +295,7 @@ class Machine:
         return call
 
     # -- the interpreter loop ---------------------------------------------------------
-    def _exec(self, task: Task, limit: int) -> tuple[int, int]:  # noqa: C901 - one dispatch loop
+    def _exec(self, task: Task, limit: int) -> tuple[int, int]:
         frames = task.frames
         frame = frames[-1]
         code = frame.instrs
@@ -310,7 +310,7 @@ class Machine:
         op = arg = 0
         n = -1
         try:
-            for n in range(limit):  # noqa: B007 - n is read after the loop
+            for n in range(limit):
                 op, arg = code[pc]
                 pc += 1
                 if op == 1:  # LOAD_LOCAL
