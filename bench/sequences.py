@@ -46,7 +46,7 @@ def grid_design(folder: Path, rows: int, cols: int) -> Path:
     name = lambda r, c: f"P{r}_{c}" if rows > 1 else chr(65 + c)  # noqa: E731
     parts = [{"id": name(r, c), "mesh": "cube.stl", "pose": {"position": [0.1 * c, 0.1 * r, 0.0], "quaternion": [1, 0, 0, 0]}}
              for r in range(rows) for c in range(cols)]
-    joints = []
+    joints: list[dict[str, Any]] = []
     for r in range(rows):
         for c in range(cols):
             if c + 1 < cols:

@@ -94,7 +94,7 @@ def analyse_sequences(design: Design, options: SequenceOptions | None = None, li
         def check(base: frozenset[str], moving: frozenset[str]) -> JoinResult:
             key = (and_or.mask_of(base), and_or.mask_of(moving))
             if key not in results:
-                results[key] = checker.check(base, moving)  # type: ignore[union-attr]
+                results[key] = checker.check(base, moving)
             return results[key]
 
         it = and_or.iter_sequences(check, feasible_only=opts.feasible_only)

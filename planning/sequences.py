@@ -42,9 +42,12 @@ Tree = Any
 class JoinInfo(Protocol):
     """What a feasibility check tells about one join (see `planning.feasibility.JoinResult`)."""
 
-    feasible: bool
-    direction: tuple[float, float, float] | None
-    blocked: list[str]
+    @property
+    def feasible(self) -> bool: ...
+    @property
+    def direction(self) -> tuple[float, float, float] | None: ...
+    @property
+    def blocked(self) -> list[str]: ...
 
 
 JoinCheck = Callable[[frozenset[str], frozenset[str]], JoinInfo]

@@ -12,6 +12,8 @@ from __future__ import annotations
 from html import escape
 from typing import TYPE_CHECKING
 
+import networkx as nx
+
 if TYPE_CHECKING:
     from planning.analysis import SequenceAnalysis
 
@@ -21,8 +23,19 @@ MARGIN = 40.0
 RADIUS = 17.0
 
 
+LEGEND_MAX = 90
+"""Sub-assemblies listed in the legend column at most (beyond, members are in tooltips only)."""
+
+
 def _members(mask: int) -> list[int]:
     return [i for i in range(mask.bit_length()) if mask >> i & 1]
+
+
+def part_order(graph: nx.Graph) -> list[str]:
+    """Parts in liaison order (depth-first from the first part of least degree), so that
+    chains draw as a row without crossings."""
+    start = min(graph.nodes, key=lambda n: (graph.degree[n], list(graph.nodes).index(n)))
+    return list(nx.dfs_preorder_nodes(graph, start))
 
 
 def and_or_svg(result: SequenceAnalysis) -> str:
@@ -30,16 +43,28 @@ def and_or_svg(result: SequenceAnalysis) -> str:
     g = result.and_or
     nodes = g.nodes() + [1 << i for i in range(len(g.parts))]
     sizes = sorted({m.bit_count() for m in nodes}, reverse=True)
-    rows = {s: sorted((m for m in nodes if m.bit_count() == s),
-                      key=lambda m: (sum(_members(m)) / m.bit_count(), _members(m))) for s in sizes}
-    width = max(max(len(r) for r in rows.values()) * COL_GAP + 2 * MARGIN, 420.0)
-    height = (len(sizes) - 1) * ROW_GAP + 2 * MARGIN + 2 * RADIUS + 30
+    rank = {g.parts.index(p): k for k, p in enumerate(part_order(g.graph))}
+
+    def where(m: int) -> tuple[float, list[int]]:
+        r = sorted(rank[i] for i in _members(m))
+        return sum(r) / len(r), r
+
+    rows = {s: sorted((m for m in nodes if m.bit_count() == s), key=where) for s in sizes}
+    graph_w = max(max(len(r) for r in rows.values()) * COL_GAP + 2 * MARGIN, 420.0)
+    subs = [m for m in g.nodes()]
+    legend_rows = len(subs) if len(subs) <= LEGEND_MAX else 0
+    legend_w = 0.0
+    if legend_rows:
+        longest = max(len(g.token(m)) + 2 + len(", ".join(g.set_of(m))) for m in subs)
+        legend_w = 20 + 6.2 * longest
+    width = graph_w + legend_w
+    height = max((len(sizes) - 1) * ROW_GAP + 2 * MARGIN + 2 * RADIUS + 30, MARGIN + 40 + 13 * legend_rows)
     pos: dict[int, tuple[float, float]] = {}
     for k, s in enumerate(sizes):
         row = rows[s]
         span = (len(row) - 1) * COL_GAP
         for i, m in enumerate(row):
-            pos[m] = (width / 2 - span / 2 + i * COL_GAP, MARGIN + RADIUS + 10 + k * ROW_GAP)
+            pos[m] = (graph_w / 2 - span / 2 + i * COL_GAP, MARGIN + RADIUS + 10 + k * ROW_GAP)
     out: list[str] = [
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0f}" height="{height:.0f}" '
         f'viewBox="0 0 {width:.0f} {height:.0f}" font-family="sans-serif">',
@@ -87,9 +112,10 @@ def and_or_svg(result: SequenceAnalysis) -> str:
         token = g.token(m)
         size = 13 if len(token) <= 3 else 10
         out.append(f'<text x="{x:.1f}" y="{y + 4.5:.1f}" font-size="{size}" text-anchor="middle">{escape(token)}</text></g>')
-        if 1 < m.bit_count() <= 4 and m != g.root:
-            out.append(f'<text x="{x + RADIUS + 2:.1f}" y="{y + RADIUS:.1f}" font-size="8" fill="#555">'
-                       f'{escape(",".join(names))}</text>')
+    for k, m in enumerate(subs[:legend_rows]):
+        names = sorted(g.set_of(m), key=g.parts.index)
+        out.append(f'<text x="{graph_w + 10:.0f}" y="{MARGIN + 10 + 13 * k:.0f}" font-size="10" fill="#333">'
+                   f'<tspan font-weight="bold">{escape(g.token(m))}</tspan> = {escape(", ".join(names))}</text>')
     legend = [("#2e8b57", "both orders feasible"), ("#e69500", "one order feasible"), ("#cc2222", "infeasible")]
     if not checked:
         legend = [("#888888", "not checked")]

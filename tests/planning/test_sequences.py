@@ -58,7 +58,7 @@ def test_chain_counts() -> None:
     assert AndOrGraph(chain(20)).count() == c[20]
 
 
-def brute_force(g: nx.Graph, parts: frozenset[str]) -> Iterator[tuple]:
+def brute_force(g: nx.Graph, parts: frozenset[str]) -> Iterator[object]:
     """Every ordered binary assembly tree of `parts`, without memo, from first principles."""
     if len(parts) == 1:
         yield next(iter(parts))
