@@ -141,3 +141,18 @@ def test_schema_rejects_what_the_loader_rejects(exported: Path, example_copy: Pa
     assert len(result[str(a)]) == 1 and "colour" in result[str(a)][0] and result[str(a)][0].startswith("$.parts[1]")
     assert len(result[str(b)]) == 1 and "'mesh' is a required property" in result[str(b)][0]
     assert result[str(c)] and all(e.startswith("$.robots[0].base.position") for e in result[str(c)])
+
+
+def test_every_json_example_in_docs_fcm_md_validates() -> None:
+    import re
+
+    from fcm.loaders import KINDS as MODELS
+
+    text = (EXAMPLE.parents[1] / "docs" / "fcm.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```json\n(.*?)```", text, re.S)
+    seen = set()
+    for block in blocks:
+        data = json.loads(block)
+        MODELS[data["kind"]].model_validate(data)
+        seen.add(data["kind"])
+    assert seen == KINDS  # one example per file kind
