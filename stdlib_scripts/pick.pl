@@ -1,0 +1,16 @@
+# pick: take a part out of its input jig.
+#
+# The TCP goes to `part_pose * grasp` (the part's pose in the jig [m], cell frame, times
+# the recipe's grasp pose relative to the part), approached and left along the tool's own
+# axis by `approach_distance` [m]; the gripper closes on the part in between.
+#   robot, gripper, jig: resource ids; part: the part id.
+import "motion.pl"
+
+operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, grasp: pose, approach_distance: number) {
+    let tcp = part_pose * grasp
+    let above = backed_off(tcp, approach_distance)
+    move_free(robot, above)
+    move_linear(robot, tcp)
+    gripper_close(gripper, part)
+    move_linear(robot, above)
+}
