@@ -113,3 +113,12 @@ def test_paper_example_all_feasible() -> None:
         assert [s.notation for s in a.sequences] == ["ABDC", "BADC", "CABD", "CBAD", "BCEA", "CBEA", "ABCE", "ACBE"]
         assert a.feasible_count == 8 and all(s.feasible for s in a.sequences)
         assert a.queries > 0
+
+
+def test_check_listed_only(tmp_path: Path) -> None:
+    design = load_design(closed_box_design(tmp_path))
+    full = analyse_sequences(design)
+    lazy = analyse_sequences(design, SequenceOptions(check_all=False), limit=2)
+    assert lazy.feasible_count is None and len(lazy.sequences) == 2
+    assert lazy.joins_checked < full.joins_checked and lazy.queries < full.queries
+    assert [s.model_dump() for s in lazy.sequences] == [s.model_dump() for s in full.sequences[:2]]
