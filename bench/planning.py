@@ -18,6 +18,7 @@ import math
 import statistics
 import sys
 import time
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
@@ -26,7 +27,13 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from abilities.motion_planner import CellState, MotionPlanner, PlannerOptions, PlanningFailure  # noqa: E402
+from abilities.motion_planner import (  # noqa: E402
+    CellState,
+    MotionPlanner,
+    PlannerOptions,
+    PlanningFailure,
+    Trajectory,
+)
 from abilities.motion_planner.errors import Unreachable  # noqa: E402
 from fcm.cell import Cell  # noqa: E402
 from fcm.loaders import load_cell, load_design  # noqa: E402
@@ -38,9 +45,10 @@ DOWN = Pose.from_xyz_rpy(0, 0, 0, math.pi, 0, 0)
 """TCP +z pointing down."""
 
 
-def cell_queries(cell: Cell) -> list[tuple[str, str, Pose | list[float]]]:
-    """(robot, label, goal) for the cell's real queries."""
-    out: list[tuple[str, str, Pose | list[float]]] = []
+def cell_queries(cell: Cell) -> list[tuple[str, str, Pose]]:
+    """(robot, label, TCP target) for the cell's real queries: 12 cm above every jig, and
+    2 cm above every screw hole of the paper design on the assembly jig (screwdriver robot)."""
+    out: list[tuple[str, str, Pose]] = []
     holes: list[Pose] = []
     asm = next((j for j in cell.jigs if j.role == "assembly"), None)
     if asm is not None and DESIGN.exists():
@@ -55,7 +63,6 @@ def cell_queries(cell: Cell) -> list[tuple[str, str, Pose | list[float]]]:
             out.append((r.id, f"above {j.id}", Pose.translation(*j.pose.position) * Pose.translation(0, 0, 0.12) * DOWN))
         if r.tool and cell.tool(r.tool).kind == "screwdriver":
             out += [(r.id, f"screw hole {i}", h) for i, h in enumerate(holes)]
-        out.append((r.id, "home", list(r.home)))
     return out
 
 
@@ -86,64 +93,51 @@ def random_pairs(planner: MotionPlanner, state: CellState, n: int, seed: int) ->
 
 
 def run(cell: Cell, options: PlannerOptions, pairs: list[tuple[str, list[float], list[float]]]) -> dict[str, object]:
+    """Plan every query with `options`; timings [s] of whole `plan`/`plan_joints` calls
+    (world built from the state, IK, planning, simplification, time parametrization)."""
     planner = MotionPlanner(cell, options)
     home = CellState.at_home(cell)
     times: list[float] = []
-    ok = 0
     failures: dict[str, int] = {}
-    bad = 0
-    checks = 0
-    unreachable = 0
+    counts = {"ok": 0, "dense_bad": 0, "checks": 0, "unreachable": 0}
 
-    def measure(fn, state: CellState, rid: str):  # noqa: ANN001, ANN202
-        nonlocal ok, bad, checks
+    def measure(fn: Callable[[], Trajectory], state: CellState, rid: str) -> Trajectory | None:
         gc.collect()
         t = time.perf_counter()
         try:
             traj = fn()
         except Unreachable:
-            raise
+            counts["unreachable"] += 1  # the target is out of this robot's reach: not a planning query
+            return None
         except PlanningFailure as e:
             times.append(time.perf_counter() - t)
             failures[type(e).__name__] = failures.get(type(e).__name__, 0) + 1
             return None
         times.append(time.perf_counter() - t)
-        ok += 1
-        world = planner.last_world
-        checks += world.checks if world else 0
+        counts["ok"] += 1
+        counts["checks"] += planner.last_world.checks if planner.last_world else 0
         dense = planner.world(state, rid)
         if any(not dense.is_valid(np.asarray(q)) for q in traj.positions):
-            bad += 1
+            counts["dense_bad"] += 1
         return traj
 
-    for rid, label, goal in cell_queries(cell):
-        state = home
-        if isinstance(goal, Pose):
-            try:
-                traj = measure(lambda g=goal, r=rid: planner.plan(home, r, g), home, rid)
-            except Unreachable:
-                unreachable += 1
-                continue
-        else:
-            # back home from the last reachable jig of this robot
-            continue
-        if traj is not None:
+    for rid, _label, goal in cell_queries(cell):
+        traj = measure(lambda g=goal, r=rid: planner.plan(home, r, g), home, rid)
+        if traj is not None:  # and back home from there
             state = home.with_joints(rid, traj.end)
             measure(lambda s=state, r=rid: planner.plan_joints(s, r, list(cell.robot(r).home)), state, rid)
-        _ = label
-    n_cell = len(times)
     cell_times = list(times)
     for rid, a, b in pairs:
         state = home.with_joints(rid, a)
         measure(lambda s=state, r=rid, g=b: planner.plan_joints(s, r, g), state, rid)
     all_t = sorted(times)
     return {
-        "queries": len(all_t), "cell_queries": n_cell, "unreachable_targets": unreachable,
+        "queries": len(all_t), "cell_queries": len(cell_times), "unreachable_targets": counts["unreachable"],
         "median_ms": 1e3 * statistics.median(all_t),
-        "p95_ms": 1e3 * all_t[min(len(all_t) - 1, int(math.ceil(0.95 * len(all_t))) - 1)],
+        "p95_ms": 1e3 * all_t[min(len(all_t) - 1, math.ceil(0.95 * len(all_t)) - 1)],
         "cell_median_ms": 1e3 * statistics.median(cell_times) if cell_times else None,
-        "success_rate": ok / len(all_t), "failures": failures,
-        "dense_recheck_collisions": bad, "checks_per_query": checks / max(ok, 1),
+        "success_rate": counts["ok"] / len(all_t), "failures": failures,
+        "dense_recheck_collisions": counts["dense_bad"], "checks_per_query": counts["checks"] / max(counts["ok"], 1),
     }
 
 

@@ -28,7 +28,7 @@ def make_cell() -> Cell:
             Tool(id="gripper", model="robotiq_2f85", kind="gripper", tcp=Pose.translation(0, 0, 0.15)),
         ],
         jigs=[
-            CellJig(id="jig_a", model="j", pose=Pose.translation(0.25, 0.3, 0.75)),
+            CellJig(id="jig_a", model="j", pose=Pose.translation(0.25, 0.3, 0.79)),
             CellJig(id="assembly_jig", model="j", pose=Pose.translation(0.0, -0.3, 0.75), role="assembly"),
         ],
         table=Table(pose=Pose.translation(0, 0, 0.75), size=(1.6, 0.9, 0.05)),

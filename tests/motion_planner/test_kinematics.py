@@ -117,7 +117,7 @@ def test_nearest_in_limits_picks_representative() -> None:
     assert nearest_in_limits(q, np.array([(-1.0, 1.0)] * 6), np.zeros(6)) is None
 
 
-def test_planner_ik_closest_to_state_first(planner: MotionPlanner, home) -> None:  # noqa: ANN001
+def test_planner_ik_closest_to_state_first(planner: MotionPlanner, home) -> None:
     q = [0.2, -1.4, 1.3, -1.5, -1.57, 0.1]
     sols = planner.ik("ur_right", planner.fk("ur_right", q), home.with_joints("ur_right", q))
     assert sols and np.allclose(sols[0], q, atol=1e-6)
