@@ -14,7 +14,7 @@ import manifold3d as mf
 import numpy as np
 import pytest
 import trimesh
-from conftest import EXAMPLE, load_example_module, run_cli
+from fcm_fixtures import EXAMPLE, load_example_module, run_cli
 
 import fcm
 

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from conftest import copy_example, edit, read, run_cli, write
+from fcm_fixtures import copy_example, edit, read, run_cli, write
 
 import fcm
 from fcm import FCMError

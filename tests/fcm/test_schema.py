@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from conftest import EXAMPLE, edit, run_cli
+from fcm_fixtures import EXAMPLE, edit, run_cli
 
 from fcm.schema import schemas
 
