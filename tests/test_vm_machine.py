@@ -192,3 +192,18 @@ def test_recursion_within_limit(depth: int) -> None:
     src = f"proc r(n: int) -> int {{\n    if n == 0 {{ return 0 }}\n    return 1 + r(n - 1)\n}}\nprint(r({depth}))\n"
     result, out, _ = run(src)
     assert result.status == "completed" and out == f"{depth}\n"  # type: ignore[attr-defined]
+
+
+def test_stepper_pauses_on_each_line_of_both_branches() -> None:
+    from vm.hooks import Stepper
+
+    src = "parallel {\n    branch {\n        print(1)\n    }\n    branch {\n        print(2)\n    }\n}\n"
+    hooks = Stepper()
+    out = io.StringIO()
+    m = Machine(compile_source(src, "s.pl"), NullBackend(), out=out, hooks=hooks)
+    pauses = 0
+    while m.run().status == "paused":
+        pauses += 1
+    assert out.getvalue() == "1\n2\n"
+    assert [(t, ln) for t, _, ln in hooks.lines] == [(0, 1), (1, 3), (1, 4), (2, 6), (2, 7)]
+    assert pauses == len(hooks.lines)

@@ -19,6 +19,12 @@ from pl_lang.errors import PLCheckError
 from pl_lang.loader import Unit
 from vm.bytecode import Code, Executable, Op
 
+def end_span(b: A.Block) -> A.Span:
+    """The span of a block's closing brace."""
+    s = b.span
+    return A.Span(s.file, s.end_line, max(1, s.end_column - 1), s.end_line, s.end_column)
+
+
 _BINOPS = {"+": Op.ADD, "-": Op.SUB, "*": Op.MUL, "/": Op.DIV, "%": Op.MOD, "==": Op.EQ,
            "!=": Op.NE, "<": Op.LT, "<=": Op.LE, ">": Op.GT, ">=": Op.GE}
 
@@ -81,7 +87,7 @@ class CodeGen:
         if program is not None:
             self.fn.scopes.append({})
             self._block(program.body)
-            last = program.span
+            last = end_span(program.body)
         main.emit(Op.HALT, None, last)
         return Executable(main, self.codes, list(self.globals), program.name if program else None)
 
@@ -93,7 +99,7 @@ class CodeGen:
             if prm.type not in (None, "any"):
                 code.emit(Op.CHECK_TYPE, (i, prm.type, prm.name), prm.span)
         self._block(p.body, new_scope=False)
-        end = p.body.span
+        end = end_span(p.body)
         code.emit(Op.LOAD_CONST, None, end)
         code.emit(Op.RETURN, None, end)
 
@@ -239,7 +245,7 @@ class CodeGen:
             fn.blocks.append(Op.TRY_END)
             self._block(s.body)
             fn.blocks.pop()
-            self._emit(Op.TRY_END, None, s.body.span)
+            self._emit(Op.TRY_END, None, end_span(s.body))
             j = self._emit(Op.JUMP, None, s.span)
             self.code.patch(tb, self._here())
             fn.scopes.append({})
@@ -255,7 +261,7 @@ class CodeGen:
             fn.blocks.append(Op.STEP_END)
             self._block(s.body)
             fn.blocks.pop()
-            self._emit(Op.STEP_END, None, s.body.span)
+            self._emit(Op.STEP_END, None, end_span(s.body))
         elif isinstance(s, A.Parallel):
             par = self._emit(Op.PARALLEL, None, s.span)
             starts: list[int] = []
@@ -264,7 +270,7 @@ class CodeGen:
             for br in s.branches:
                 starts.append(self._here())
                 self._block(br.body)
-                self._emit(Op.BRANCH_END, None, br.body.span)
+                self._emit(Op.BRANCH_END, None, end_span(br.body))
             fn.loops, fn.blocks = saved_loops, saved_blocks
             names = tuple(br.name for br in s.branches)
             self.code.patch(par, (tuple(starts), names, self._here()))

@@ -71,3 +71,20 @@ class Breakpoints(Hooks):
             self.hits.append(f"line {span.line}")
             return Action.PAUSE
         return Action.CONTINUE
+
+
+@dataclass
+class Stepper(Hooks):
+    """Single-stepping: pause before every new source line of any task (`lines` logs
+    `(task, file, line)` of each pause). Set `enabled = False` to run on."""
+
+    enabled: bool = True
+    lines: list[tuple[int, str, int]] = field(default_factory=list)
+
+    @property
+    def wants_lines(self) -> bool:  # type: ignore[override]
+        return self.enabled
+
+    def on_line(self, task: int, span: Span) -> Action:
+        self.lines.append((task, span.file, span.line))
+        return Action.PAUSE

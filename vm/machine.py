@@ -28,7 +28,7 @@ SLICE = 20_000
 _UNSET: Any = type("Unset", (), {"__repr__": lambda self: "<unset>"})()
 _DONE: Any = object()
 # results of _exec
-_SLICE_END, _SUSPEND, _FINISH, _PAUSE = 0, 1, 2, 3
+_SLICE_END, _SUSPEND, _FINISH, _PAUSE, _RAISED = 0, 1, 2, 3, 4
 
 
 @dataclass(frozen=True)
@@ -65,6 +65,7 @@ class Machine:
         self.waiting: dict[int, Task] = {}
         self.error: PLRuntimeError | None = None
         self.finished = False
+        self._slice_used = 0
 
     # -- the run loop -----------------------------------------------------------------
     def run(self) -> RunResult:
@@ -78,13 +79,28 @@ class Machine:
                     self.ready.appendleft(task)
                     return self._result("paused")
                 limit = 1 if lines else min(SLICE, self.max_instructions - self.executed + 1)
-                if self._step_task(task, limit) == _PAUSE:
+                outcome = self._step_task(task, limit)
+                if outcome == _PAUSE:
                     return self._result("paused")
+                if lines:
+                    self._keep_slice(task, outcome)
             elif self.waiting:
                 self._deliver(self.backend.wait_next())
-            else:
-                break
+            else:  # nothing can run and nothing is pending: a VM bug, reported as a PL error
+                self.error = PLRuntimeError("internal error: no task can run (deadlock)", self.exe.main.spans[-1])
+                self.finished = True
         return self._result("failed" if self.error is not None else "completed")
+
+    def _keep_slice(self, task: Task, outcome: int) -> None:
+        """With line hooks the machine runs one instruction per slice; keep running the
+        same task until a normal slice would have ended, so the interleaving of
+        branches is the same with and without hooks."""
+        if outcome == _SLICE_END and self.ready and self.ready[-1] is task and self._slice_used + 1 < SLICE:
+            self._slice_used += 1
+            self.ready.pop()
+            self.ready.appendleft(task)
+        else:
+            self._slice_used = 0
 
     def _result(self, status: str) -> RunResult:
         return RunResult(status, tuple(self.steps), self.error, self.executed, self.backend.now())
@@ -105,7 +121,7 @@ class Machine:
         except PLRuntimeError as err:
             self.executed += 1
             self._raise_in(task, err)
-            return _SLICE_END
+            return _RAISED
         if outcome == _SLICE_END:
             if self.executed > self.max_instructions:
                 frame = task.frames[-1]
@@ -113,7 +129,7 @@ class Machine:
                                         frame.code.spans[max(0, frame.pc - 1)],
                                         "raise it with --max-instructions, or look for an endless loop")
                 self._raise_in(task, budget, catchable=False)
-                return _SLICE_END
+                return _RAISED
             self.ready.append(task)
         elif outcome == _SUSPEND:
             if task.state is TaskState.WAITING and task.call is not None:
