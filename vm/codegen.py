@@ -19,6 +19,7 @@ from pl_lang.errors import PLCheckError
 from pl_lang.loader import Unit
 from vm.bytecode import Code, Executable, Op
 
+
 def end_span(b: A.Block) -> A.Span:
     """The span of a block's closing brace."""
     s = b.span
