@@ -61,6 +61,12 @@ def missing_file(tmp: Path) -> tuple[Path, Callable[[], Any]]:
     return bad, lambda: fcm.load_design(bad)
 
 
+def directory(tmp: Path) -> tuple[Path, Callable[[], Any]]:
+    bad = tmp / "cell_dir.json"
+    bad.mkdir()
+    return bad, lambda: fcm.load_cell(bad)
+
+
 def garbage_mesh(tmp: Path) -> tuple[Path, Callable[[], Any]]:
     (tmp / "meshes" / "connector_cube_40.stl").write_bytes(bytes(range(256)) * 12)
     return tmp / "design_v2.json", lambda: fcm.load_design(tmp / "design_v2.json")
@@ -118,6 +124,7 @@ def delete(path: list[str | int]) -> Callable[[dict[str, Any]], None]:
 CASES = [
     # unreadable files and invalid JSON
     Case("file not found", missing_file, "", "file not found"),
+    Case("a directory, not a file", directory, "", r"cannot read file: \[Errno 21\] Is a directory: .*cell_dir\.json'"),
     Case("not UTF-8", text_case(b"\xff\xfe{\x00}"), "", r"cannot read file: 'utf-8' codec can't decode byte 0xff .*"),
     Case("invalid JSON", text_case('{\n  "kind": "design",\n  "name": "x",\n  "parts": [,]\n}'),
          "line 4 column 13", r"invalid JSON: Expecting value"),
