@@ -24,6 +24,8 @@ from vm.values import error_record, failure, get_field, index_failure
 DEFAULT_MAX_INSTRUCTIONS = 50_000_000
 DEFAULT_MAX_DEPTH = 200
 SLICE = 20_000
+MAX_REPEAT = 10_000_000
+"""Largest `str * n` / `list * n` (sandbox limit, like `range`)."""
 
 _UNSET: Any = type("Unset", (), {"__repr__": lambda self: "<unset>"})()
 _DONE: Any = object()
@@ -354,6 +356,8 @@ class Machine:
                     stack[-1] = stack[-1] - right
                 elif op == 8:  # MUL
                     right = pop()
+                    if type(right) is int and right > MAX_REPEAT and type(stack[-1]) in (str, list):
+                        raise PLRuntimeError(f"repetition of a {type_name(stack[-1])} by {right} exceeds the limit of {MAX_REPEAT}")
                     stack[-1] = stack[-1] * right
                 elif op == 10:  # MOD
                     right = pop()

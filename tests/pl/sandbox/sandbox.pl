@@ -14,3 +14,8 @@ open("/etc/passwd")  # error: "unknown proc or ability 'open'"
 import_module("os")  # error: "unknown proc or ability 'import_module'"
 ---
 print(range(100000000))  # error: "exceeds the limit"
+---
+let n = 1000000000
+print(len("ab" * n))  # error: "repetition of a str by 1000000000 exceeds the limit"
+---
+print(len([0] * 1000))  # expect: 1000
