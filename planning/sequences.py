@@ -109,15 +109,23 @@ class AndOrGraph:
         return m
 
     def _connected(self, mask: int) -> bool:
-        start = mask & -mask
-        seen, frontier = start, start
+        adj = self._adj
+        seen = frontier = mask & -mask
         while frontier:
             nxt = 0
-            for i in _bits(frontier):
-                nxt |= self._adj[i]
+            while frontier:
+                low = frontier & -frontier
+                nxt |= adj[low.bit_length() - 1]
+                frontier ^= low
             frontier = nxt & mask & ~seen
             seen |= frontier
         return seen == mask
+
+    def _order_key(self, mask: int) -> tuple[int, int]:
+        """Sorts sets by size (larger first), then by sorted members lexicographically
+        (the set holding the lowest part where two differ first): the bit-reversed mask,
+        larger first."""
+        return (-mask.bit_count(), -int(format(mask, f"0{len(self.parts)}b")[::-1], 2))
 
     def _containing_lowest(self, s: int) -> Iterator[int]:
         """Connected proper subsets of `s` that contain its lowest part, each once."""
@@ -149,9 +157,8 @@ class AndOrGraph:
                 pairs.append((b, rest))
         keyed = []
         for x, y in pairs:
-            kx, ky = (-x.bit_count(), _bits(x)), (-y.bit_count(), _bits(y))
-            big, small = (x, y) if kx <= ky else (y, x)
-            head = (-big.bit_count(), _bits(big))
+            kx, ky = self._order_key(x), self._order_key(y)
+            big, small, head = (x, y, kx) if kx <= ky else (y, x, ky)
             keyed.append(((head, 0), (big, small)))
             keyed.append(((head, 1), (small, big)))
         keyed.sort(key=lambda kv: kv[0])
