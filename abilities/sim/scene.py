@@ -16,8 +16,9 @@ physics. What it holds:
 * the tool on each flange (`<robot>/tool0`): the tool's own mesh if the cell names one, the
   Robotiq 2F-85 geometry of airo-models (open, as the planner uses it), or for a screwdriver
   a housing cylinder along the flange +z up to the TCP;
-* one mocap body per design part (`part/<id>`, the part's mesh in metres) and per fastener
-  (`screw/<id>`, a screw of the fastener's model size); they are hidden until placed.
+* one mocap body per design part (`part/<id>`, the part's mesh in metres), per fastener
+  (`screw/<id>`, a screw of the fastener's model size) and per screwdriver (`bit/<tool>`,
+  the screw on its bit); they are hidden until placed.
 
 Poses are in the cell frame [m], quaternions (w, x, y, z), joints [rad].
 """
@@ -147,6 +148,17 @@ def _add_tool(spec: mujoco.MjSpec, cell: Cell, tool: Tool, flange: mujoco.MjsBod
     bit = length - body
     flange.add_geom(name=f"tool/{tool.id}/bit", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.003, bit / 2, 0],
                     pos=(axis * (body + bit / 2)).tolist(), quat=quat, rgba=[0.7, 0.7, 0.7, 1.0])
+
+
+def _add_screw(spec: mujoco.MjSpec, name: str, model: str, opts: SceneOptions) -> str:
+    """A hidden mocap screw: head above its origin, shank along +z [m]."""
+    d, length = screw_size(model)
+    b = spec.worldbody.add_body(name=name, mocap=True, pos=list(HIDDEN.position))
+    b.add_geom(name=f"{name}/shank", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[d / 2, length / 2, 0],
+               pos=[0, 0, length / 2], rgba=list(opts.screw_rgba))
+    b.add_geom(name=f"{name}/head", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.85 * d, 0.3 * d, 0],
+               pos=[0, 0, -0.3 * d], rgba=list(opts.screw_rgba))
+    return name
 
 
 def _arm_spec(cell: Cell, robot_id: str, opts: SceneOptions) -> mujoco.MjSpec:
@@ -285,13 +297,11 @@ def build_scene(cell: Cell, design: Design | None = None, design_file: Path | No
             b.add_geom(name=f"part/{p.id}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh, rgba=list(opts.part_rgba))
             names.append(b.name)
         for fa in design.fasteners:
-            d, length = screw_size(fa.model)
-            b = wb.add_body(name=f"screw/{fa.id}", mocap=True, pos=list(HIDDEN.position))
-            b.add_geom(name=f"screw/{fa.id}/shank", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[d / 2, length / 2, 0],
-                       pos=[0, 0, length / 2], rgba=list(opts.screw_rgba))
-            b.add_geom(name=f"screw/{fa.id}/head", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.85 * d, 0.3 * d, 0],
-                       pos=[0, 0, -0.3 * d], rgba=list(opts.screw_rgba))
-            names.append(b.name)
+            names.append(_add_screw(spec, f"screw/{fa.id}", fa.model, opts))
+    bit_model = design.fasteners[0].model if design is not None and design.fasteners else "M5x10"
+    for r in cell.robots:
+        if r.tool and cell.tool(r.tool).kind == "screwdriver":
+            names.append(_add_screw(spec, f"bit/{r.tool}", bit_model, opts))
     model = spec.compile()
     data = mujoco.MjData(model)
     qpos_adr = {r.id: np.array([model.jnt_qposadr[model.joint(f"{r.id}/{j}").id] for j in JOINT_NAMES])

@@ -1,0 +1,176 @@
+"""The `sim` backend: the VM's abilities answered by the kinematic MuJoCo twin of the cell.
+
+    plvm assembly.pl --backend sim --backend-option bop=bop.json --report report.json
+
+The backend keeps a simulated clock. `start(call)` runs the ability at the current time
+`now()` (its effect on the twin happens then) and schedules its completion at
+`now() + duration`: a trajectory takes its duration [s], grippers and screwdrivers the
+registry's nominal durations, every other ability 0 s. `wait_next()` returns the completion
+with the earliest end time and advances the clock to it, so two branches' motions overlap in
+simulated time and a robot's joints at any time are interpolated along its running
+trajectory. A failing ability (a planning failure, a refused gripper or screwdriver action,
+an unknown name) completes at once with the typed exception as its `error`.
+"""
+
+from __future__ import annotations
+
+import heapq
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from abilities.motion_planner import MotionPlanner, PlannerOptions
+from abilities.registry import REGISTRY, AbilityRegistry
+from abilities.sim.context import SimContext, SimSetupError, load_context
+from abilities.sim.scene import CellScene, SceneOptions, build_scene
+from abilities.sim.services import SimError, SimOptions, SimServices
+from fcm.errors import FCMError
+from fcm.pose import Pose
+from vm.backend import AbilityCall, CallRecord, Completion
+
+LOG_LIST_LIMIT = 8
+"""Lists longer than this (trajectories) are summarised in the call log."""
+
+
+def _summary(v: Any) -> Any:
+    if isinstance(v, list) and len(v) > LOG_LIST_LIMIT:
+        return f"<list of {len(v)}>"
+    if isinstance(v, dict) and v.get("kind") == "cell_state":
+        return "<cell state>"
+    return v
+
+
+class SimBackend:
+    """Abilities on the twin of `ctx.cell` with the parts of `ctx.design`.
+
+    `calls` logs every call (as `vm.backend.CallRecord`, long lists summarised); `services`
+    holds the twin (`services.twin`) and the ability handlers; `scene` is the MuJoCo model,
+    built on first use (rendering)."""
+
+    def __init__(self, ctx: SimContext, planner: MotionPlanner | None = None, options: SimOptions | None = None,
+                 registry: AbilityRegistry = REGISTRY, scene_options: SceneOptions | None = None,
+                 render_size: tuple[int, int] = (960, 720)) -> None:
+        self.ctx = ctx
+        self.registry = registry
+        self.planner = planner or MotionPlanner(ctx.cell)
+        self.services = SimServices(ctx, self.planner, options, registry)
+        self.scene_options = scene_options
+        self.render_size = render_size
+        self.calls: list[CallRecord] = []
+        self._scene: CellScene | None = None
+        self._now = 0.0
+        self._heap: list[tuple[float, int, Completion]] = []
+        self._records: dict[int, CallRecord] = {}
+        self._moving: dict[int, str] = {}  # call id of a running execute_trajectory -> robot
+
+    # -- the backend protocol ------------------------------------------------------------
+    def start(self, call: AbilityCall) -> None:
+        rec = CallRecord(call.id, call.name, {k: _summary(v) for k, v in call.args.items()}, call.task, call.branch, self._now)
+        self.calls.append(rec)
+        self._records[call.id] = rec
+        handler = self.services.handlers.get(call.name)
+        if call.name == "sim_render":
+            handler = self._render
+        elif call.name == "sim_load_cell":
+            handler = self._load_cell
+        duration = 0.0
+        try:
+            if handler is None:
+                known = ", ".join(sorted([*self.services.handlers, "sim_load_cell", "sim_render"]))
+                raise SimError(call.name, f"the sim backend does not implement ability '{call.name}'; it implements: {known}")
+            value, duration = handler(call.args, self._now)
+            completion = Completion(call.id, value)
+            if call.name == "execute_trajectory":
+                self._moving[call.id] = str(call.args["robot"])
+        except Exception as e:  # the ability's failure is the call's error, reported by the VM
+            completion = Completion(call.id, None, e)
+            duration = 0.0
+        heapq.heappush(self._heap, (self._now + duration, call.id, completion))
+
+    def wait_next(self) -> Completion:
+        if not self._heap:
+            raise RuntimeError("SimBackend.wait_next: no call is running")
+        end, _, completion = heapq.heappop(self._heap)
+        self._now = max(self._now, end)
+        self._records[completion.call_id].end = self._now
+        self._moving.pop(completion.call_id, None)
+        return completion
+
+    def cancel(self, call_id: int) -> None:
+        self._heap = [h for h in self._heap if h[1] != call_id]
+        heapq.heapify(self._heap)
+        robot = self._moving.pop(call_id, None)
+        if robot is not None:
+            self.services.twin.stop(robot, self._now)
+        rec = self._records.get(call_id)
+        if rec is not None:
+            rec.cancelled = True
+            rec.end = self._now
+
+    def now(self) -> float:
+        return self._now
+
+    def part_poses(self) -> dict[str, Pose]:
+        """Pose of every part in the cell now [m] (for `plvm --report`)."""
+        return self.services.twin.part_poses(self._now)
+
+    # -- the simulator service -----------------------------------------------------------
+    @property
+    def scene(self) -> CellScene:
+        """The MuJoCo model, synchronised with the twin at `now()`."""
+        if self._scene is None:
+            self._scene = build_scene(self.ctx.cell, self.ctx.design, options=self.scene_options)
+        self.sync(self._scene)
+        return self._scene
+
+    def sync(self, scene: CellScene) -> None:
+        """Joints, parts and screws of the twin at `now()` into `scene`, then `mj_forward`."""
+        twin, t = self.services.twin, self._now
+        for r in self.ctx.cell.robots:
+            scene.set_joints(r.id, twin.joints(r.id, t))
+        for p in self.ctx.design.parts:
+            scene.set_part(p.id, twin.part_pose(p.id, t) if p.id in twin.parts else None)
+        for f in self.ctx.design.fasteners:
+            scene.set_screw(f.id, twin.screws.get(f.id))
+        for r in self.ctx.cell.robots:
+            if r.tool and f"bit/{r.tool}" in scene.mocap:
+                scene.set_body(f"bit/{r.tool}", twin.tcp(r.id, t) if r.tool in twin.screw_on_bit else None)
+        scene.forward()
+
+    def _load_cell(self, args: Mapping[str, Any], t: float) -> tuple[None, float]:
+        _ = self.scene
+        return None, 0.0
+
+    def _render(self, args: Mapping[str, Any], t: float) -> tuple[None, float]:
+        from abilities.sim.render import render_png
+
+        render_png(self.scene, str(args["path"]), *self.render_size)
+        return None, 0.0
+
+
+def create_backend(options: Mapping[str, str]) -> SimBackend:
+    """The factory behind `plvm --backend sim` (see `abilities.sim.context` for the options
+    `bop`, `cell`, `design`, `tooling`; `timeout` [s] per planning query). Bad or missing
+    files raise `SimSetupError` (a ValueError: plvm reports it and exits 2)."""
+    try:
+        ctx = load_context(options)
+    except FCMError as e:
+        raise SimSetupError(str(e)) from None
+    planner_options = PlannerOptions()
+    if "timeout" in options:
+        try:
+            planner_options = PlannerOptions(timeout=float(options["timeout"]))
+        except ValueError:
+            raise SimSetupError(f"--backend-option timeout={options['timeout']!r}: expected a number of seconds") from None
+    return SimBackend(ctx, MotionPlanner(ctx.cell, planner_options))
+
+
+def from_files(cell: str | Path, design: str | Path, bop: str | Path | None = None,
+               tooling: str | Path | None = None) -> SimBackend:
+    """A backend from file paths (for scripts and tests)."""
+    opts = {"cell": str(cell), "design": str(design)}
+    if bop is not None:
+        opts["bop"] = str(bop)
+    if tooling is not None:
+        opts["tooling"] = str(tooling)
+    return create_backend(opts)

@@ -1,0 +1,305 @@
+"""The abilities as the twin answers them, at a given simulated time.
+
+Each handler takes the call's arguments and the time `t` [s] the call starts, changes the
+twin, and returns `(value, duration)`: the call completes `duration` [s] later. Planning
+failures are the motion planner's typed errors (`Unreachable`, `StartInCollision`, `NoPlan`,
+...), with the nearest named object appended to the message; misuse of the cell (closing a
+gripper far from its part, driving a screw the bit does not hold) raises `SimError`.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from abilities.motion_planner import (
+    CellState,
+    MotionPlanner,
+    PartState,
+    PlanningFailure,
+    Trajectory,
+)
+from abilities.motion_planner.kinematics import JOINT_NAMES
+from abilities.motion_planner.trajectory import time_parametrize
+from abilities.registry import REGISTRY, AbilityRegistry, did_you_mean
+from abilities.sim.context import SimContext, UnknownName
+from abilities.sim.scene import screw_size
+from abilities.sim.twin import PartInstance, TwinState
+from fcm.cell import Tool
+from fcm.mesh import mesh_path, part_mesh
+from fcm.pose import Pose
+
+
+class SimError(RuntimeError):
+    """An ability the twin refuses: `ability` and a message saying what is wrong."""
+
+    def __init__(self, ability: str, message: str) -> None:
+        super().__init__(message)
+        self.ability = ability
+
+
+@dataclass(frozen=True)
+class SimOptions:
+    """Tolerances [m, rad] of the twin's checks.
+
+    `grasp_tolerance`: the gripper TCP may be this far outside the part's bounding box when
+    it closes; `reach_tolerance`: the screwdriver TCP this far from the feeder or the hole;
+    `start_tolerance` [rad]: a trajectory must start this close to the robot's joints;
+    `near_distance`: a failed target is named after the nearest object within it."""
+
+    grasp_tolerance: float = 0.02
+    reach_tolerance: float = 0.05
+    start_tolerance: float = 1e-3
+    near_distance: float = 0.1
+
+
+Result = tuple[Any, float]
+
+
+class SimServices:
+    """Ability handlers over a `TwinState` (see the module docstring)."""
+
+    def __init__(self, ctx: SimContext, planner: MotionPlanner, options: SimOptions | None = None,
+                 registry: AbilityRegistry = REGISTRY) -> None:
+        self.ctx, self.planner, self.options, self.registry = ctx, planner, options or SimOptions(), registry
+        self.twin = TwinState(ctx.cell, planner.kin)
+        self.db: dict[str, Any] = {}
+        self._trajs: dict[int, tuple[list[list[float]], Trajectory]] = {}
+        self.handlers: dict[str, Callable[[Mapping[str, Any], float], Result]] = {
+            n[3:]: getattr(self, n) for n in dir(self) if n.startswith("do_")}
+
+    # -- helpers -------------------------------------------------------------------------
+    def _nominal(self, name: str) -> float:
+        return self.registry[name].duration if name in self.registry else 0.0
+
+    def _tool(self, tool_id: str, kind: str, ability: str) -> tuple[Tool, str]:
+        ids = [t.id for t in self.ctx.cell.tools if t.kind == kind]
+        tool = next((t for t in self.ctx.cell.tools if t.id == tool_id), None)
+        if tool is None or tool.kind != kind:
+            raise UnknownName(f"{kind} '{tool_id}' does not exist{did_you_mean(tool_id, ids)}; available: {', '.join(ids) or 'none'}")
+        robot = self.ctx.cell.robot_with_tool(tool_id)
+        if robot is None:
+            raise SimError(ability, f"{kind} '{tool_id}' is mounted on no robot")
+        return tool, robot.id
+
+    def _present(self, part: str) -> PartInstance:
+        self.ctx.part(part)
+        if part not in self.twin.parts:
+            raise SimError("", f"part '{part}' is not in the cell (spawn_part it first); in the cell: "
+                               f"{', '.join(self.twin.parts) or 'none'}")
+        return self.twin.parts[part]
+
+    def cell_state(self, t: float) -> CellState:
+        """The planner's view of the twin at `t`: joints, parts (attached to their tool,
+        `held_in` the jig they came from while held), and the design's joints as allowed
+        contacts between parts that are both in the cell."""
+        d, parts = self.ctx.design, []
+        for p in self.twin.parts.values():
+            parts.append(PartState(id=p.id, mesh=str(mesh_path(d.source, d.part(p.id))), scale=d.unit_scale,
+                                   pose=self.twin.part_pose(p.id, t), attached_to=p.tool,
+                                   held_in=p.jig if p.tool else None))
+        allowed = [(a, b) for j in d.joints for a, b in [j.parts] if a in self.twin.parts and b in self.twin.parts]
+        return CellState(robots={r: self.twin.joints(r, t).tolist() for r in self.twin.rest}, parts=parts,
+                         allowed_contacts=allowed)
+
+    def named_poses(self, t: float) -> dict[str, Pose]:
+        """Every named frame at `t` (see `get_transform`)."""
+        c = self.ctx.cell
+        out: dict[str, Pose] = {"world": Pose(), "cell": Pose(), "table": c.table.pose}
+        for r in c.robots:
+            out[r.id] = out[f"{r.id}/base"] = r.base
+            out[f"{r.id}/flange"] = self.twin.flange(r.id, t)
+            out[f"{r.id}/tcp"] = self.twin.tcp(r.id, t)
+            if r.tool:
+                out[r.tool] = out[f"{r.id}/tcp"]
+        out |= {j.id: j.pose for j in c.jigs} | {f.id: f.pose for f in c.screw_feeders}
+        out |= {f.id: self.ctx.fastener_pose(f.id) for f in self.ctx.design.fasteners}
+        out |= self.twin.part_poses(t)
+        return out
+
+    def _name_target(self, e: PlanningFailure, target: Pose, t: float) -> PlanningFailure:
+        p = np.asarray(target.position)
+        named = {k: v for k, v in self.named_poses(t).items() if "/" not in k and k not in ("world", "cell", "table")}
+        if named:
+            name, pose = min(named.items(), key=lambda kv: float(np.linalg.norm(np.asarray(kv[1].position) - p)))
+            dist = float(np.linalg.norm(np.asarray(pose.position) - p))
+            if dist <= self.options.near_distance and e.args:
+                e.args = (f"{e.args[0]} (target {dist * 1000:.0f} mm from '{name}')", *e.args[1:])
+        return e
+
+    def _as_trajectory(self, robot: str, value: list[Any]) -> Trajectory:
+        hit = self._trajs.get(id(value))
+        if hit is not None and hit[0] is value:
+            return hit[1]
+        try:
+            q = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            q = np.zeros((0,))
+        if q.ndim != 2 or q.shape[0] == 0 or q.shape[1] != 6:
+            raise SimError("execute_trajectory", f"trajectory must be a non-empty list of 6 joint values [rad], got shape {list(q.shape)}")
+        return time_parametrize(robot, JOINT_NAMES, q, self.planner.options.limits, stop_at_waypoints=False)
+
+    def _gap(self, part: str, pose: Pose, point: np.ndarray) -> float:
+        """Distance [m] of `point` (cell frame) from the bounding box of `part` placed at `pose`."""
+        local = pose.inverse().apply(np.asarray([point]))[0]
+        lo, hi = part_mesh(self.ctx.design, self.ctx.design.source, self.ctx.design.part(part)).bounds
+        return float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi))))
+
+    def _grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:
+        """`state` plus (gripper, part) allowed contacts for every free part whose bounding box
+        (grown by `grasp_tolerance`) holds the start or the target TCP: moving the TCP into a
+        part is grasping it, moving it out is leaving it after a release."""
+        tool = self.ctx.cell.robot(robot).tool
+        if tool is None or self.ctx.cell.tool(tool).kind != "gripper":
+            return state
+        start = np.asarray(self.planner.fk(robot, state.robots[robot]).position)
+        goal = np.asarray(target.position)
+        extra = [(tool, p.id) for p in state.parts if p.attached_to is None and p.id in self.twin.parts
+                 and min(self._gap(p.id, p.pose, start), self._gap(p.id, p.pose, goal)) <= self.options.grasp_tolerance]
+        if not extra:
+            return state
+        return state.model_copy(update={"allowed_contacts": [*state.allowed_contacts, *extra]})
+
+    def _plan(self, kind: str, args: Mapping[str, Any], t: float) -> Result:
+        robot, target = self.twin.robot_id(args["robot"]), args["target"]
+        state = CellState.model_validate(args["state"]) if isinstance(args["state"], dict) and args["state"] \
+            else self.cell_state(t)
+        state = self._grasp_contacts(state, robot, target)
+        try:
+            traj = (self.planner.plan if kind == "pose" else self.planner.plan_linear)(state, robot, target)
+        except PlanningFailure as e:
+            raise self._name_target(e, target, t) from None
+        out = [list(q) for q in traj.positions]
+        self._trajs[id(out)] = (out, traj)
+        return out, 0.0
+
+    # -- motion planner ------------------------------------------------------------------
+    def do_get_cell_state(self, a: Mapping[str, Any], t: float) -> Result:
+        return self.cell_state(t).model_dump(mode="json"), 0.0
+
+    def do_plan_trajectory(self, a: Mapping[str, Any], t: float) -> Result:
+        return self._plan("pose", a, t)
+
+    def do_plan_linear(self, a: Mapping[str, Any], t: float) -> Result:
+        return self._plan("linear", a, t)
+
+    # -- robot controller ----------------------------------------------------------------
+    def do_execute_trajectory(self, a: Mapping[str, Any], t: float) -> Result:
+        robot = self.twin.robot_id(a["robot"])
+        traj = self._as_trajectory(robot, a["trajectory"])
+        if traj.robot != robot:
+            raise SimError("execute_trajectory", f"trajectory was planned for robot '{traj.robot}', not '{robot}'")
+        busy = self.twin.busy_until(robot, t)
+        if busy is not None:
+            raise SimError("execute_trajectory", f"robot '{robot}' is still moving (until t = {busy:.3f} s)")
+        q = self.twin.joints(robot, t)
+        gap = float(np.max(np.abs(np.asarray(traj.start) - q)))
+        if gap > self.options.start_tolerance:
+            raise SimError("execute_trajectory", f"trajectory starts {gap:.4f} rad from robot '{robot}''s joints "
+                           f"{np.round(q, 4).tolist()}; plan from the current cell state")
+        end = self.twin.start_motion(robot, t, np.asarray(traj.times, dtype=float), traj.array())
+        return None, end - t
+
+    def do_get_robot_pose(self, a: Mapping[str, Any], t: float) -> Result:
+        return self.twin.tcp(self.twin.robot_id(a["robot"]), t), 0.0
+
+    def do_gripper_close(self, a: Mapping[str, Any], t: float) -> Result:
+        tool, robot = self._tool(a["gripper"], "gripper", "gripper_close")
+        p = self._present(a["part"])
+        if p.tool is not None:
+            raise SimError("gripper_close", f"part '{p.id}' is already held by '{p.tool}'")
+        held = self.twin.held_by(tool.id)
+        if held:
+            raise SimError("gripper_close", f"gripper '{tool.id}' already holds part '{held[0]}'")
+        gap = self._gap(p.id, self.twin.part_pose(p.id, t), np.asarray(self.twin.tcp(robot, t).position))
+        if gap > self.options.grasp_tolerance:
+            raise SimError("gripper_close", f"gripper '{tool.id}' closed {gap * 1000:.0f} mm away from part '{p.id}' "
+                           f"(tolerance {self.options.grasp_tolerance * 1000:.0f} mm); move its TCP to the grasp first")
+        self.twin.attach(p.id, robot, tool.id, t)
+        return None, self._nominal("gripper_close")
+
+    def do_gripper_open(self, a: Mapping[str, Any], t: float) -> Result:
+        tool, _ = self._tool(a["gripper"], "gripper", "gripper_open")
+        p = self._present(a["part"])
+        if p.tool != tool.id:
+            raise SimError("gripper_open", f"gripper '{tool.id}' does not hold part '{p.id}' "
+                           f"(it holds: {', '.join(self.twin.held_by(tool.id)) or 'nothing'})")
+        self.twin.detach(p.id, t)
+        p.jig = None
+        return None, self._nominal("gripper_open")
+
+    def _reach(self, ability: str, robot: str, what: str, pose: Pose, t: float) -> None:
+        d = float(np.linalg.norm(np.asarray(self.twin.tcp(robot, t).position) - np.asarray(pose.position)))
+        if d > self.options.reach_tolerance:
+            raise SimError(ability, f"the screwdriver of robot '{robot}' is {d * 1000:.0f} mm from {what} "
+                           f"(tolerance {self.options.reach_tolerance * 1000:.0f} mm); move its TCP there first")
+
+    def do_screwdriver_pick(self, a: Mapping[str, Any], t: float) -> Result:
+        tool, robot = self._tool(a["screwdriver"], "screwdriver", "screwdriver_pick")
+        feeders = {f.id: f for f in self.ctx.cell.screw_feeders}
+        if a["feeder"] not in feeders:
+            raise UnknownName(f"screw feeder '{a['feeder']}' does not exist{did_you_mean(a['feeder'], feeders)}; "
+                              f"available: {', '.join(feeders) or 'none'}")
+        if tool.id in self.twin.screw_on_bit:
+            raise SimError("screwdriver_pick", f"screwdriver '{tool.id}' already holds a {self.twin.screw_on_bit[tool.id]} screw")
+        self._reach("screwdriver_pick", robot, f"feeder '{a['feeder']}'", feeders[a["feeder"]].pose, t)
+        self.twin.screw_on_bit[tool.id] = str(a["screw"])
+        return None, self._nominal("screwdriver_pick")
+
+    def do_screwdriver_drive(self, a: Mapping[str, Any], t: float) -> Result:
+        tool, robot = self._tool(a["screwdriver"], "screwdriver", "screwdriver_drive")
+        f = self.ctx.design.fasteners[self.ctx.fastener(a["fastener"])]
+        screw = self.twin.screw_on_bit.get(tool.id)
+        if screw is None:
+            raise SimError("screwdriver_drive", f"screwdriver '{tool.id}' holds no screw (screwdriver_pick one first)")
+        if screw != f.model and screw_size(screw) != screw_size(f.model):
+            raise SimError("screwdriver_drive", f"the bit holds a {screw} screw but fastener '{f.id}' is a {f.model}")
+        if f.id in self.twin.screws:
+            raise SimError("screwdriver_drive", f"fastener '{f.id}' is already driven")
+        if float(a["torque"]) <= 0:
+            raise SimError("screwdriver_drive", f"torque must be > 0 N*m, got {a['torque']}")
+        hole = self.ctx.fastener_pose(f.id)
+        self._reach("screwdriver_drive", robot, f"the hole of fastener '{f.id}'", hole, t)
+        del self.twin.screw_on_bit[tool.id]
+        self.twin.screws[f.id] = hole
+        return None, self._nominal("screwdriver_drive")
+
+    # -- jig controller, assembly service, transform service -----------------------------
+    def do_spawn_part(self, a: Mapping[str, Any], t: float) -> Result:
+        part, jig = self.ctx.part(a["part"]), a["jig"]
+        if part in self.twin.parts:
+            raise SimError("spawn_part", f"part '{part}' is already in the cell")
+        self.twin.parts[part] = PartInstance(part, self.ctx.jig_part_pose(jig, part), jig=jig)
+        return None, self._nominal("spawn_part")
+
+    def do_jig_part_pose(self, a: Mapping[str, Any], t: float) -> Result:
+        return self.ctx.jig_part_pose(a["jig"], a["part"]), 0.0
+
+    def do_part_assembly_pose(self, a: Mapping[str, Any], t: float) -> Result:
+        return self.ctx.part_assembly_pose(a["part"]), 0.0
+
+    def do_fastener_pose(self, a: Mapping[str, Any], t: float) -> Result:
+        return self.ctx.fastener_pose(a["fastener"]), 0.0
+
+    def do_fastener_info(self, a: Mapping[str, Any], t: float) -> Result:
+        f = self.ctx.design.fasteners[self.ctx.fastener(a["fastener"])]
+        return {"id": f.id, "joint": f.joint, "screw": f.model, "torque": f.torque, "length": screw_size(f.model)[1]}, 0.0
+
+    def do_get_transform(self, a: Mapping[str, Any], t: float) -> Result:
+        named = self.named_poses(t)
+        for key in ("frame", "relative_to"):
+            if a[key] not in named:
+                raise UnknownName(f"frame '{a[key]}' does not exist{did_you_mean(a[key], named)}; available: {', '.join(named)}")
+        return named[a["relative_to"]].inverse() * named[a["frame"]], 0.0
+
+    # -- database ------------------------------------------------------------------------
+    def do_db_publish(self, a: Mapping[str, Any], t: float) -> Result:
+        self.db[str(a["topic"])] = copy.deepcopy(a["value"])
+        return None, 0.0
+
+    def do_db_get(self, a: Mapping[str, Any], t: float) -> Result:
+        return copy.deepcopy(self.db.get(str(a["topic"]))), 0.0
