@@ -121,17 +121,22 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--n", type=int, default=300_000, help="loop iterations")
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args(argv)
     metrics: dict[str, float] = {}
     for name, src in PROGRAMS.items():
         exe = compile_source(src.format(n=args.n), f"<{name}>")
-        best = min((run_ours(exe) for _ in range(args.repeat)), key=lambda r: r[1])
+        ours_runs: list[tuple[int, float]] = []
+        ref_runs: list[tuple[int, float]] = []
+        for _ in range(args.repeat):  # interleaved, so load changes hit both alike
+            ours_runs.append(run_ours(exe))
+            if name == "while_sum":
+                ref_runs.append(_time_ref(exe.main.instrs, exe.main.nlocals))
+        best = min(ours_runs, key=lambda r: r[1])
         metrics[f"{name}_instr_per_s"] = best[0] / best[1]
         if name == "while_sum":
             ours_ips = best[0] / best[1]
-            code = exe.main.instrs
-            ref_best = min(_time_ref(code, exe.main.nlocals) for _ in range(args.repeat))
+            ref_best = min(ref_runs, key=lambda r: r[1])
             ref_ips = ref_best[0] / ref_best[1]
             if ref_best[0] != best[0]:
                 raise SystemExit(f"reference executed {ref_best[0]} instructions, ours {best[0]}")
