@@ -84,3 +84,54 @@ try {
 } recover (e) {
     print(e.kind, e.message)  # expect: runtime argument 'robot' of execute_trajectory must be str, not int
 }
+---
+for x in [1, 2] {
+    try {
+        break
+    } recover (e) {
+        print("wrong handler")
+    }
+}
+fail "outside"  # error: "outside"
+---
+proc f() -> int {
+    try {
+        return 1
+    } recover (e) {
+        return 2
+    }
+}
+print(f())  # expect: 1
+fail "after"  # error: "after"
+---
+parallel {
+    branch {
+        try {
+            execute_trajectory(5 + 0, [])
+        } recover (e) {
+            print("branch recovered:", e.kind)
+        }
+    }
+    branch {
+        print("other branch runs")
+    }
+}
+# a task that raised goes to the back of the ready queue
+# expect: other branch runs
+# expect: branch recovered: runtime
+---
+proc g() {
+    step "inner" {
+        fail "from g"
+    }
+}
+try {
+    step "outer" {
+        g()
+    }
+} recover (e) {
+    print(e.message, e.step)  # expect: from g inner
+}
+step "later" {
+    print("journal ok")  # expect: journal ok
+}
