@@ -36,7 +36,7 @@ class Robot(FCMModel):
     model: str = "ur5e"
     base: Pose
     tool: Identifier | None = Field(None, description="id of the mounted tool")
-    joint_limits: list[tuple[float, float]] = Field(default_factory=lambda: [tuple(x) for x in UR5E_JOINT_LIMITS])
+    joint_limits: list[tuple[float, float]] = Field(default_factory=lambda: [(lo, hi) for lo, hi in UR5E_JOINT_LIMITS])
     home: list[float] = Field(default_factory=lambda: [0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
 
     @model_validator(mode="after")

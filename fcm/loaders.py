@@ -239,7 +239,7 @@ def load_any(path: str | Path) -> FCMModel:
     kind = data.get("kind")
     loaders = {"design": load_design, "cell": load_cell, "tooling": load_tooling, "bop": load_bop}
     if kind in loaders:
-        return loaders[kind](p)  # type: ignore[operator,no-any-return]
+        return loaders[kind](p)  # type: ignore[operator]
     if kind not in KINDS:
         got = "nothing (field is missing)" if "kind" not in data else json.dumps(kind)
         raise FCMError(p, "kind", f"expected one of {', '.join(sorted(KINDS))}, got {got}")

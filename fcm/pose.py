@@ -104,7 +104,7 @@ class Pose(BaseModel):
     def from_matrix(cls, m: np.ndarray) -> Pose:
         """From a 4x4 homogeneous matrix (translation in metres)."""
         a = np.asarray(m, dtype=float)
-        return cls(position=tuple(float(v) for v in a[:3, 3]), quaternion=matrix_to_quat(a[:3, :3]))  # type: ignore[arg-type]
+        return cls(position=tuple(float(v) for v in a[:3, 3]), quaternion=matrix_to_quat(a[:3, :3]))
 
     @classmethod
     def translation(cls, x: float = 0.0, y: float = 0.0, z: float = 0.0) -> Pose:
@@ -119,7 +119,7 @@ class Pose(BaseModel):
         q = _quat_mul(self.quaternion, other.quaternion)
         n = math.sqrt(sum(c * c for c in q))
         return Pose.model_construct(position=(float(p[0]), float(p[1]), float(p[2])),
-                                    quaternion=tuple(c / n for c in q))  # type: ignore[arg-type]
+                                    quaternion=(q[0] / n, q[1] / n, q[2] / n, q[3] / n))
 
     def inverse(self) -> Pose:
         w, x, y, z = self.quaternion
