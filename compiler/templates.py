@@ -51,12 +51,16 @@ class TemplateFile:
         return None
 
     def body_without_imports(self) -> str:
-        """The source with its `import` lines removed (for inlining), stripped."""
+        """The source with its `import` lines (and a blank line after each) removed, stripped."""
         drop: set[int] = set()
         for item in self.module.items:
             if isinstance(item, A.Import):
                 drop.update(range(item.span.line, item.span.end_line + 1))
-        lines = [ln for i, ln in enumerate(self.source.splitlines(), 1) if i not in drop]
+        src = self.source.splitlines()
+        for line in sorted(drop):  # and the blank line after an import
+            if line < len(src) and not src[line].strip():
+                drop.add(line + 1)
+        lines = [ln for i, ln in enumerate(src, 1) if i not in drop]
         return "\n".join(lines).strip()
 
 

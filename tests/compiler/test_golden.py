@@ -36,3 +36,22 @@ def test_linking_is_deterministic() -> None:
     a = link_file(GOLDEN / "paper_abdc.bop.json").text
     b = link_file(GOLDEN / "paper_abdc.bop.json").text
     assert a.encode() == b.encode()
+
+
+def test_the_generated_text_is_already_in_the_formatters_layout(monkeypatch: pytest.MonkeyPatch) -> None:
+    """So linking parses the program once (see bench/plc.py); a second parse would mean
+    the generator and the formatter disagree."""
+    from compiler import linker
+
+    calls: list[str] = []
+    real = linker.parse
+
+    def counting(text: str, file: str = "<string>"):  # type: ignore[no-untyped-def]
+        calls.append(file)
+        return real(text, file)
+
+    monkeypatch.setattr(linker, "parse", counting)
+    for name in CASES:
+        calls.clear()
+        link_file(GOLDEN / f"{name}.bop.json")
+        assert calls == ["assembly.pl"], name
