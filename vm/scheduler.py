@@ -1,110 +1,308 @@
-"""Tasks, frames and the step journal of the VM.
+"""The VM's scheduler: the run loop, parallel branches, error unwinding and steps.
 
-A `Task` is one thread of PL execution: the program's main task, or one per `parallel`
-branch. Tasks are scheduled round-robin in a deterministic order (branches in source
-order); a task calling an ability is suspended until the backend completes the call; a
-task at `parallel` waits for its branch tasks to join. A branch's base frame shares the
-locals of the frame that ran `parallel` (the compiler gives branch-local bindings their
-own slots), so branches see the enclosing bindings.
+Tasks (`vm.tasks`) are scheduled round-robin in a deterministic order (branches in
+source order, then in the order they become ready); a task calling an ability is
+suspended until the backend completes the call; a task at `parallel` waits for its branch
+tasks to join. An error unwinds the task to its innermost `try`, closing steps as failed;
+an error escaping a branch cancels the sibling branches (and their backend calls) and is
+raised in the parent at the `parallel`. `Machine` (`vm.machine`) adds the interpreter.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from enum import Enum
+from collections import deque
+from dataclasses import dataclass
 from typing import Any
 
-from vm.backend import AbilityCall
-from vm.bytecode import Code
+from pl_lang.errors import PLAbilityError, PLRuntimeError, TraceEntry
+from pl_lang.types import accepts, type_name
+from vm.backend import AbilityCall, Backend, Completion
+from vm.bytecode import Executable
+from vm.hooks import Action, Hooks, StepEvent
+from vm.tasks import STEP, TRY, Block, Frame, StepRecord, Task, TaskState
+from vm.values import error_record
 
-TRY, STEP = 0, 1
+SLICE = 20_000
+"""Instructions a task runs before the next ready task gets its turn."""
 
-
-class TaskState(Enum):
-    READY = "ready"
-    WAITING = "waiting"      # on an ability call
-    JOINING = "joining"      # on its parallel branches
-    DONE = "done"
-    FAILED = "failed"
-    CANCELLED = "cancelled"
-
-
-@dataclass
-class StepRecord:
-    """One executed step: status "running", "completed", "failed" or "cancelled";
-    times are backend time [s]."""
-
-    name: str
-    task: int
-    branch: str
-    start: float
-    status: str = "running"
-    error: str | None = None
-    end: float | None = None
-
-    def as_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "status": self.status, "error": self.error,
-                "branch": self.branch, "start": self.start, "end": self.end}
+# outcomes of Machine._exec and Scheduler._step_task
+_SLICE_END, _SUSPEND, _FINISH, _PAUSE, _RAISED = 0, 1, 2, 3, 4
 
 
-class Block:
-    """An open `try` (handler pc, stack depth) or `step` (its record) of a frame."""
+@dataclass(frozen=True)
+class RunResult:
+    """Outcome of `Machine.run`: status "completed", "failed" or "paused"."""
 
-    __slots__ = ("depth", "handler", "kind", "step")
-
-    def __init__(self, kind: int, handler: int = 0, depth: int = 0, step: StepRecord | None = None) -> None:
-        self.kind = kind
-        self.handler = handler
-        self.depth = depth
-        self.step = step
-
-
-class Frame:
-    """An activation: its code, pc, locals, the stack height at entry and open blocks."""
-
-    __slots__ = ("base", "blocks", "code", "instrs", "locals", "pc")
-
-    def __init__(self, code: Code, locals_: list[Any], base: int, pc: int = 0) -> None:
-        self.code = code
-        self.instrs = code.instrs
-        self.locals = locals_
-        self.base = base
-        self.pc = pc
-        self.blocks: list[Block] = []
+    status: str
+    steps: tuple[StepRecord, ...]
+    error: PLRuntimeError | None
+    instructions: int
+    time: float
 
 
-@dataclass(eq=False)
-class Task:
-    """A thread of PL execution (see the module docstring)."""
+class Scheduler:
+    """Task scheduling against a backend; subclasses provide `_exec`."""
 
-    id: int
-    frames: list[Frame]
-    branch: str = ""
-    branch_name: str | None = None
-    parent: Task | None = None
-    depth_offset: int = 0
-    stack: list[Any] = field(default_factory=list)
-    state: TaskState = TaskState.READY
-    children: list[Task] = field(default_factory=list)
-    remaining: int = 0
-    join_pc: int = 0
-    call: AbilityCall | None = None
-    last_line: tuple[str, int] | None = None
+    def __init__(self, exe: Executable, backend: Backend, max_instructions: int, max_depth: int,
+                 hooks: Hooks | None) -> None:
+        self.exe = exe
+        self.backend = backend
+        self.max_instructions = max_instructions
+        self.max_depth = max_depth
+        self.hooks = hooks
+        self.steps: list[StepRecord] = []
+        self.executed = 0
+        self._next_task = 1
+        self._next_call = 1
+        main = exe.main
+        self.root = Task(0, [Frame(main, [None] * main.nlocals, 0)])
+        self.ready: deque[Task] = deque([self.root])
+        self.waiting: dict[int, Task] = {}
+        self.error: PLRuntimeError | None = None
+        self.finished = False
+        self._slice_used = 0
 
-    def label(self) -> str:
-        if not self.branch:
-            return "main"
-        return f"branch {self.branch}" + (f" '{self.branch_name}'" if self.branch_name else "")
+    def _exec(self, task: Task, limit: int) -> tuple[int, int]:
+        """Run `task` for at most `limit` instructions: (executed, outcome)."""
+        raise NotImplementedError
 
-    def open_steps(self) -> list[StepRecord]:
-        """Open steps of this task, outermost first (not those of its parent)."""
-        return [b.step for f in self.frames for b in f.blocks if b.kind == STEP and b.step is not None]
+    # -- the run loop -----------------------------------------------------------------
+    def run(self) -> RunResult:
+        """Run until the program completes, fails or a hook pauses it."""
+        hooks = self.hooks
+        lines = hooks is not None and hooks.wants_lines
+        while not self.finished:
+            if self.ready:
+                task = self.ready.popleft()
+                if lines and hooks is not None and self._line_hook(task, hooks):
+                    self.ready.appendleft(task)
+                    return self._result("paused")
+                limit = 1 if lines else min(SLICE, self.max_instructions - self.executed + 1)
+                outcome = self._step_task(task, limit)
+                if outcome == _PAUSE:
+                    return self._result("paused")
+                if lines:
+                    self._keep_slice(task, outcome)
+            elif self.waiting:
+                self._deliver(self.backend.wait_next())
+            else:  # nothing can run and nothing is pending: a VM bug, reported as a PL error
+                self.error = PLRuntimeError("internal error: no task can run (deadlock)", self.exe.main.spans[-1])
+                self.finished = True
+        return self._result("failed" if self.error is not None else "completed")
 
-    def innermost_step(self) -> str | None:
-        t: Task | None = self
+    def _keep_slice(self, task: Task, outcome: int) -> None:
+        """With line hooks the machine runs one instruction per slice; keep running the
+        same task until a normal slice would have ended, so the interleaving of
+        branches is the same with and without hooks."""
+        if outcome == _SLICE_END and self.ready and self.ready[-1] is task and self._slice_used + 1 < SLICE:
+            self._slice_used += 1
+            self.ready.pop()
+            self.ready.appendleft(task)
+        else:
+            self._slice_used = 0
+
+    def _result(self, status: str) -> RunResult:
+        return RunResult(status, tuple(self.steps), self.error, self.executed, self.backend.now())
+
+    def _line_hook(self, task: Task, hooks: Hooks) -> bool:
+        frame = task.frames[-1]
+        span = frame.code.spans[frame.pc]
+        key = (span.file, span.line)
+        if key == task.last_line:
+            return False
+        task.last_line = key
+        return hooks.on_line(task.id, span) is Action.PAUSE
+
+    def _step_task(self, task: Task, limit: int) -> int:
+        try:
+            executed, outcome = self._exec(task, limit)
+            self.executed += executed
+        except PLRuntimeError as err:
+            self.executed += 1
+            self._raise_in(task, err)
+            return _RAISED
+        if outcome == _SLICE_END:
+            if self.executed > self.max_instructions:
+                frame = task.frames[-1]
+                budget = PLRuntimeError(f"instruction budget of {self.max_instructions} exceeded",
+                                        frame.code.spans[max(0, frame.pc - 1)],
+                                        "raise it with --max-instructions, or look for an endless loop")
+                self._raise_in(task, budget, catchable=False)
+                return _RAISED
+            self.ready.append(task)
+        elif outcome == _SUSPEND:
+            if task.state is TaskState.WAITING and task.call is not None:
+                self._start_call(task, task.call)
+        elif outcome == _FINISH:
+            self._finish(task)
+        elif outcome == _PAUSE:
+            self.ready.appendleft(task)
+            return _PAUSE
+        return outcome
+
+    def _start_call(self, task: Task, call: AbilityCall) -> None:
+        self.waiting[call.id] = task
+        try:
+            self.backend.start(call)
+        except Exception as e:
+            del self.waiting[call.id]
+            self._deliver_error(task, call, e)
+
+    def _deliver(self, c: Completion) -> None:
+        task = self.waiting.pop(c.call_id, None)
+        if task is None:  # a cancelled call
+            return
+        call = task.call
+        task.call = None
+        if c.error is not None and call is not None:
+            self._deliver_error(task, call, c.error)
+            return
+        value = c.value
+        if isinstance(value, tuple):
+            value = list(value)
+        task.stack.append(value)
+        task.state = TaskState.READY
+        self.ready.append(task)
+
+    def _deliver_error(self, task: Task, call: AbilityCall, e: BaseException) -> None:
+        task.call = None
+        task.state = TaskState.READY
+        err = PLAbilityError(f"ability {call.name} failed: {e}", call.span, error_kind="ability")
+        err.__cause__ = e
+        self._raise_in(task, err, at_pc=False)
+
+    # -- tasks and parallel -----------------------------------------------------------
+    def _spawn(self, task: Task, frame: Frame, arg: tuple[tuple[int, ...], tuple[str | None, ...], int]) -> None:
+        starts, names, join = arg
+        task.join_pc = join
+        task.state = TaskState.JOINING
+        task.children = []
+        task.remaining = len(starts)
+        for i, (start, name) in enumerate(zip(starts, names, strict=True), 1):
+            child = Task(self._next_task, [Frame(frame.code, frame.locals, 0, start)],
+                         branch=f"{task.branch}.{i}" if task.branch else str(i), branch_name=name,
+                         parent=task, depth_offset=task.depth_offset + len(task.frames))
+            self._next_task += 1
+            task.children.append(child)
+            self.ready.append(child)
+        if not starts:
+            frame.pc = join
+            task.state = TaskState.READY
+            self.ready.append(task)
+
+    def _finish(self, task: Task) -> None:
+        task.state = TaskState.DONE
+        parent = task.parent
+        if parent is None:
+            self.finished = True
+            return
+        parent.remaining -= 1
+        if parent.remaining == 0 and parent.state is TaskState.JOINING:
+            parent.frames[-1].pc = parent.join_pc
+            parent.state = TaskState.READY
+            self.ready.append(parent)
+
+    def _cancel(self, task: Task) -> None:
+        if task.state in (TaskState.DONE, TaskState.FAILED, TaskState.CANCELLED):
+            return
+        for child in task.children:
+            self._cancel(child)
+        if task.call is not None and task.call.id in self.waiting:
+            del self.waiting[task.call.id]
+            self.backend.cancel(task.call.id)
+        task.call = None
+        for rec in task.open_steps():
+            self._close_step(task, rec, "cancelled", None)
+        task.state = TaskState.CANCELLED
+        if task in self.ready:
+            self.ready.remove(task)
+
+    # -- errors -----------------------------------------------------------------------
+    def _traceback(self, task: Task) -> list[TraceEntry]:
+        chain: list[Task] = []
+        t: Task | None = task
         while t is not None:
-            steps = t.open_steps()
-            if steps:
-                return steps[-1].name
+            chain.append(t)
             t = t.parent
-        return None
+        out: list[TraceEntry] = []
+        for t in reversed(chain):
+            for f in t.frames:
+                pc = max(0, f.pc - 1)
+                span = f.code.spans[pc] if f.code.spans else None
+                if span is not None:
+                    name = f.code.name if f.code.kind in ("proc", "operation") else "<program>"
+                    if f.code.kind == "operation":
+                        name = f"operation {name}"
+                    if t.branch and f is t.frames[0]:
+                        name += f" ({t.label()})"
+                    out.append(TraceEntry(span, name))
+        return out
+
+    def _raise_in(self, task: Task, err: PLRuntimeError, catchable: bool = True, at_pc: bool = True) -> None:
+        """Unwind `task` to the innermost `try`, closing steps; fail the task if none."""
+        if not err.traceback:
+            if err.span is None and task.frames:
+                f = task.frames[-1]
+                err.span = f.code.spans[max(0, f.pc - 1)]
+            err.traceback = self._traceback(task)
+            err.step = task.innermost_step()
+            if task.branch and err.branch is None:
+                err.branch = task.label()
+        while task.frames:
+            frame = task.frames[-1]
+            while frame.blocks:
+                blk = frame.blocks.pop()
+                if blk.kind == STEP and blk.step is not None:
+                    self._close_step(task, blk.step, "failed", err.message)
+                elif blk.kind == TRY and catchable:
+                    del task.stack[blk.depth:]
+                    task.stack.append(error_record(err))
+                    frame.pc = blk.handler
+                    task.state = TaskState.READY
+                    self.ready.append(task)
+                    return
+            task.frames.pop()
+        task.state = TaskState.FAILED
+        parent = task.parent
+        if parent is None:
+            self.error = err
+            self.finished = True
+            return
+        for sibling in parent.children:
+            if sibling is not task:
+                self._cancel(sibling)
+        parent.state = TaskState.READY
+        self._raise_in(parent, err, catchable)
+
+    # -- steps ------------------------------------------------------------------------
+    def _open_step(self, task: Task, frame: Frame, name: Any) -> int:
+        if type(name) is not str:
+            raise PLRuntimeError(f"step name must be str, not {type_name(name)}")
+        rec = StepRecord(name, task.id, task.branch, self.backend.now())
+        self.steps.append(rec)
+        frame.blocks.append(Block(STEP, step=rec))
+        if self.hooks is not None:
+            ev = StepEvent("begin", name, task.id, task.branch, rec.start)
+            if self.hooks.on_step(ev) is Action.PAUSE:
+                return _PAUSE
+        return _SLICE_END
+
+    def _close_step(self, task: Task, rec: StepRecord, status: str, error: str | None) -> None:
+        rec.status = status
+        rec.error = error
+        rec.end = self.backend.now()
+        if self.hooks is not None:
+            self.hooks.on_step(StepEvent(status, rec.name, task.id, task.branch, rec.end, error))
+
+    def _ability_call(self, task: Task, ability: Any, values: list[Any]) -> AbilityCall:
+        """The call of `ability` with positional `values`, type-checked."""
+        args: dict[str, Any] = {}
+        for p, v in zip(ability.params, values, strict=True):
+            if not accepts(p.type, type_name(v)):
+                raise PLRuntimeError(f"argument '{p.name}' of {ability.name} must be {p.type}, not {type_name(v)}")
+            args[p.name] = v
+        frame = task.frames[-1]
+        call = AbilityCall(self._next_call, ability.name, ability.service, args, task.id, task.branch,
+                           frame.code.spans[frame.pc - 1])
+        self._next_call += 1
+        return call

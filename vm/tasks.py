@@ -1,0 +1,108 @@
+"""Tasks, frames, blocks and step records: the state the VM's scheduler works on.
+
+A `Task` is one thread of PL execution: the program's main task, or one per `parallel`
+branch. A branch's base frame shares the locals of the frame that ran `parallel` (the
+compiler gives branch-local bindings their own slots), so branches see the enclosing
+bindings. `StepRecord`s form the step journal.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any
+
+from vm.backend import AbilityCall
+from vm.bytecode import Code
+
+TRY, STEP = 0, 1
+
+
+class TaskState(Enum):
+    READY = "ready"
+    WAITING = "waiting"      # on an ability call
+    JOINING = "joining"      # on its parallel branches
+    DONE = "done"
+    FAILED = "failed"
+    CANCELLED = "cancelled"
+
+
+@dataclass
+class StepRecord:
+    """One executed step: status "running", "completed", "failed" or "cancelled";
+    times are backend time [s]."""
+
+    name: str
+    task: int
+    branch: str
+    start: float
+    status: str = "running"
+    error: str | None = None
+    end: float | None = None
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "status": self.status, "error": self.error,
+                "branch": self.branch, "start": self.start, "end": self.end}
+
+
+class Block:
+    """An open `try` (handler pc, stack depth) or `step` (its record) of a frame."""
+
+    __slots__ = ("depth", "handler", "kind", "step")
+
+    def __init__(self, kind: int, handler: int = 0, depth: int = 0, step: StepRecord | None = None) -> None:
+        self.kind = kind
+        self.handler = handler
+        self.depth = depth
+        self.step = step
+
+
+class Frame:
+    """An activation: its code, pc, locals, the stack height at entry and open blocks."""
+
+    __slots__ = ("base", "blocks", "code", "instrs", "locals", "pc")
+
+    def __init__(self, code: Code, locals_: list[Any], base: int, pc: int = 0) -> None:
+        self.code = code
+        self.instrs = code.instrs
+        self.locals = locals_
+        self.base = base
+        self.pc = pc
+        self.blocks: list[Block] = []
+
+
+@dataclass(eq=False)
+class Task:
+    """A thread of PL execution (see the module docstring)."""
+
+    id: int
+    frames: list[Frame]
+    branch: str = ""
+    branch_name: str | None = None
+    parent: Task | None = None
+    depth_offset: int = 0
+    stack: list[Any] = field(default_factory=list)
+    state: TaskState = TaskState.READY
+    children: list[Task] = field(default_factory=list)
+    remaining: int = 0
+    join_pc: int = 0
+    call: AbilityCall | None = None
+    last_line: tuple[str, int] | None = None
+
+    def label(self) -> str:
+        if not self.branch:
+            return "main"
+        return f"branch {self.branch}" + (f" '{self.branch_name}'" if self.branch_name else "")
+
+    def open_steps(self) -> list[StepRecord]:
+        """Open steps of this task, outermost first (not those of its parent)."""
+        return [b.step for f in self.frames for b in f.blocks if b.kind == STEP and b.step is not None]
+
+    def innermost_step(self) -> str | None:
+        t: Task | None = self
+        while t is not None:
+            steps = t.open_steps()
+            if steps:
+                return steps[-1].name
+            t = t.parent
+        return None
