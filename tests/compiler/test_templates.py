@@ -92,3 +92,13 @@ def test_a_template_calling_an_unknown_ability_fails_the_check(tmp_path: Path, c
 
 def test_known_lists_kinds_with_a_template() -> None:
     assert TemplateSet().known == ("fasten", "go_home", "pick", "pick_screw", "place", "transfer", "unload")
+
+
+def test_an_unformatted_user_template_comes_out_formatted(tmp_path: Path) -> None:
+    from pl_lang.formatter import format_source
+
+    messy = PICK.replace("    db_publish(\"picked\", part)", "  db_publish( \"picked\" ,part )")
+    (tmp_path / "pick.pl").write_text(messy, encoding="utf-8")
+    text = link_file(PAPER, (tmp_path,)).text
+    assert '    db_publish("picked", part)' in text
+    assert format_source(text, "assembly.pl") == text
