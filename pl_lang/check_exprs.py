@@ -1,0 +1,199 @@
+"""Expression checks and the scope state of the PL checker (`pl_lang.checker`)."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+from abilities.registry import PL_TYPES, REGISTRY, AbilityRegistry
+from pl_lang import ast as A
+from pl_lang.errors import PLCheckError, did_you_mean
+from pl_lang.loader import Unit
+from pl_lang.static import (
+    _ARITH_OK,
+    _NUM,
+    KEYWORDS,
+    Binding,
+    Signature,
+    literal_type,
+    sig_text,
+    signatures,
+)
+from pl_lang.types import accepts
+
+
+class ExprChecker:
+    """Scopes, bindings and the checks of expressions and calls."""
+
+    def __init__(self, unit: Unit, registry: AbilityRegistry = REGISTRY) -> None:
+        self.unit = unit
+        self.registry = registry
+        self.errors: list[PLCheckError] = []
+        self.sigs = signatures(unit, registry)
+        self.globals: dict[str, Binding] = {}
+        self.defined_globals: set[str] = set()
+        self.scopes: list[dict[str, Binding]] = []
+        self.loops = 0
+        self.in_proc = False
+        self.in_branch = False
+        self.top_level = False
+
+    def error(self, message: str, span: A.Span, hint: str | None = None) -> None:
+        self.errors.append(PLCheckError(message, span, hint))
+
+    def _name_ok(self, name: str, span: A.Span) -> None:
+        if name in KEYWORDS:
+            self.error(f"'{name}' is a keyword and cannot be used as a name", span)
+
+    def _type(self, name: str, span: A.Span) -> None:
+        if name not in PL_TYPES:
+            dym = did_you_mean(name, PL_TYPES)
+            self.error(f"unknown type '{name}'" + (f"; did you mean '{dym}'?" if dym else ""), span,
+                       "available types: " + ", ".join(PL_TYPES))
+
+    def _literal_fits(self, declared: str | None, e: A.Expr, what: str) -> None:
+        if declared is None or declared not in PL_TYPES:
+            return
+        lt = literal_type(e)
+        if lt is not None and not accepts(declared, lt):
+            self.error(f"{what} must be {declared}, not {lt}", e.span)
+
+    # -- scopes -----------------------------------------------------------------------
+    def _lookup(self, name: str) -> Binding | None:
+        for scope in reversed(self.scopes):
+            b = scope.get(name)
+            if b is not None:
+                return b
+        g = self.globals.get(name)
+        if g is None or (self.top_level and name not in self.defined_globals):
+            return None
+        return g
+
+    def _visible(self) -> Iterable[str]:
+        names: set[str] = set(self.globals)
+        for s in self.scopes:
+            names.update(s)
+        return names
+
+    # -- expressions ------------------------------------------------------------------
+    def _undefined(self, name: str, span: A.Span) -> None:
+        sig = self.sigs.get(name)
+        if sig is not None:
+            self.error(f"'{name}' is a {sig.kind}, not a value; call it as {name}(...)", span)
+            return
+        if self.top_level and name in self.globals and name not in self.defined_globals:
+            self.error(f"'{name}' is used before its definition", span,
+                       f"'{name}' is defined at {self.globals[name].span}")
+            return
+        dym = did_you_mean(name, self._visible())
+        self.error(f"undefined name '{name}'" + (f"; did you mean '{dym}'?" if dym else ""), span)
+
+    def _e(self, e: A.Expr) -> None:
+        t = type(e)
+        if t is A.Name:
+            if self._lookup(e.id) is None:  # type: ignore[union-attr]
+                self._undefined(e.id, e.span)  # type: ignore[union-attr]
+        elif t is A.Call:
+            self._call(e)  # type: ignore[arg-type]
+        elif t is A.Binary:
+            self._e(e.left)  # type: ignore[union-attr]
+            self._e(e.right)  # type: ignore[union-attr]
+            self._binop_literals(e.op, e.left, e.right, e.span)  # type: ignore[union-attr]
+        elif t is A.Unary:
+            self._e(e.operand)  # type: ignore[union-attr]
+            lt = literal_type(e.operand)  # type: ignore[union-attr]
+            if lt is not None:
+                if e.op == "not" and lt != "bool":  # type: ignore[union-attr]
+                    self.error(f"'not' needs a bool, not {lt}", e.span)
+                elif e.op == "-" and lt not in _NUM:  # type: ignore[union-attr]
+                    self.error(f"unary '-' needs a number, not {lt}", e.span)
+        elif t is A.ListExpr:
+            for x in e.items:  # type: ignore[union-attr]
+                self._e(x)
+        elif t is A.RecordExpr:
+            seen: set[str] = set()
+            for k, v in e.fields:  # type: ignore[union-attr]
+                if k in seen:
+                    self.error(f"duplicate field '{k}' in record", v.span)
+                seen.add(k)
+                self._e(v)
+        elif t is A.Index:
+            self._e(e.obj)  # type: ignore[union-attr]
+            self._e(e.index)  # type: ignore[union-attr]
+            lt = literal_type(e.obj)  # type: ignore[union-attr]
+            if lt is not None and lt not in ("list", "str", "record"):
+                self.error(f"cannot index a {lt}", e.span)
+        elif t is A.Field:
+            self._e(e.obj)  # type: ignore[union-attr]
+            lt = literal_type(e.obj)  # type: ignore[union-attr]
+            if lt is not None and lt not in ("record", "pose"):
+                self.error(f"a {lt} has no fields", e.span)
+            elif lt == "record":
+                names = [k for k, _ in e.obj.fields]  # type: ignore[union-attr]
+                if e.name not in names:  # type: ignore[union-attr]
+                    self.error(f"record has no field '{e.name}'; available: {', '.join(names)}", e.span)  # type: ignore[union-attr]
+
+    def _binop_literals(self, op: str, left: A.Expr | None, right: A.Expr, span: A.Span) -> None:
+        lt = literal_type(left) if left is not None else None
+        rt = literal_type(right)
+        if op in ("and", "or"):
+            for x in (lt, rt):
+                if x is not None and x != "bool":
+                    self.error(f"'{op}' needs bools, not {x}", span)
+                    return
+            return
+        ok = _ARITH_OK.get(op)
+        if ok is None or lt is None or rt is None:
+            return
+        if (lt, rt) not in ok:
+            self.error(f"unsupported operand types for '{op}': {lt} and {rt}", span)
+
+    def _call(self, c: A.Call) -> None:
+        for a in c.args:
+            self._e(a)
+        for k in c.kwargs:
+            self._e(k.value)
+        if self._lookup(c.func) is not None:
+            self.error(f"'{c.func}' is a variable, not a proc", c.span)
+            return
+        sig = self.sigs.get(c.func)
+        if sig is None:
+            dym = did_you_mean(c.func, self.sigs)
+            procs = sorted(n for n, s in self.sigs.items() if s.kind in ("proc", "operation"))
+            hint = "available abilities: " + ", ".join(sorted(self.registry))
+            if procs:
+                hint += "\navailable procs: " + ", ".join(procs)
+            self.error(f"unknown proc or ability '{c.func}'" + (f"; did you mean '{dym}'?" if dym else ""),
+                       c.span, hint)
+            return
+        self.check_args(sig, c.args, c.kwargs, c.span)
+
+    def check_args(self, sig: Signature, args: Sequence[A.Expr], kwargs: Sequence[A.Kwarg], span: A.Span) -> None:
+        what = f"{sig.kind} '{sig.name}'"
+        if sig.variadic:
+            if kwargs:
+                self.error(f"{what} takes no keyword arguments", kwargs[0].span)
+            return
+        params = sig.params
+        if len(args) > len(params):
+            self.error(f"{what} takes {len(params)} argument{'s' if len(params) != 1 else ''}, got {len(args)}",
+                       span, "signature: " + sig_text(sig))
+            return
+        given: dict[str, Any] = {p.name: a for p, a in zip(params, args, strict=False)}
+        names = [p.name for p in params]
+        for k in kwargs:
+            if k.name not in names:
+                dym = did_you_mean(k.name, names)
+                self.error(f"{what} has no parameter '{k.name}'" + (f"; did you mean '{dym}'?" if dym else ""),
+                           k.span, "signature: " + sig_text(sig))
+            elif k.name in given:
+                self.error(f"{what} got parameter '{k.name}' twice", k.span)
+            else:
+                given[k.name] = k.value
+        missing = [p.name for p in params if p.required and p.name not in given]
+        if missing:
+            self.error(f"{what} is missing argument{'s' if len(missing) > 1 else ''} "
+                       + ", ".join(f"'{m}'" for m in missing), span, "signature: " + sig_text(sig))
+        for p in params:
+            if p.name in given:
+                self._literal_fits(p.type, given[p.name], f"argument '{p.name}' of {sig.name}")
