@@ -199,7 +199,7 @@ def load_bop_for(path: str | Path, templates: TemplateSet) -> BOP:
     if isinstance(raw, dict) and isinstance(raw.get("operations"), list):
         for i, op in enumerate(raw["operations"]):
             kind = op.get("kind") if isinstance(op, dict) else None
-            if isinstance(kind, str) and templates.file(f"{kind}.pl") is None:
+            if isinstance(kind, str) and templates.operation(kind) is None:
                 op_id = op.get("id") if isinstance(op.get("id"), str) else f"#{i}"
                 raise UnknownKind(str(p), f"operations[{i}].kind", op_id, kind, templates.known)
     return load_bop(p)

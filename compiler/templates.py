@@ -104,7 +104,7 @@ class TemplateSet:
 
     def operation(self, kind: str) -> tuple[TemplateFile, A.ProcDef] | None:
         """The template of operation kind `kind` and its definition, or None."""
-        f = self.file(f"{kind}.pl")
+        f = self.file(f"{kind}.pl") if kind.isidentifier() else None
         if f is None:
             return None
         op = f.operation(kind)

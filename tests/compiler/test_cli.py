@@ -70,6 +70,9 @@ def test_unknown_kind_lists_the_known_templates(tmp_path: Path, capsys: pytest.C
     assert code == 2
     assert f"{bop}: operations[3].kind: operation op4: unknown operation kind 'glue'" in line
     assert line.endswith("known templates: " + ", ".join(STD_KINDS))
+    # a kind that is not a name is never looked up as a file
+    assert main([str(_bop(tmp_path, lambda d: d["operations"][0].update(kind="../unload")))]) == 2
+    assert "unknown operation kind '../unload'" in capsys.readouterr().err
 
 
 def test_unknown_kind_through_the_api_with_a_partial_template_set(tmp_path: Path) -> None:
