@@ -62,7 +62,6 @@ class CodeGen(ExprGen):
 
     def _block(self, b: A.Block, new_scope: bool = True) -> None:
         fn = self.fn
-        assert fn is not None
         if new_scope:
             fn.scopes.append({})
         for s in b.stmts:
@@ -72,14 +71,12 @@ class CodeGen(ExprGen):
 
     def _close_blocks(self, down_to: int, span: A.Span) -> None:
         fn = self.fn
-        assert fn is not None
         for closer in reversed(fn.blocks[down_to:]):
             self._emit(closer, None, span)
 
     # -- statements -------------------------------------------------------------------
     def _stmt(self, s: A.Stmt) -> None:
         fn = self.fn
-        assert fn is not None
         if isinstance(s, A.ExprStmt):
             self._expr(s.expr)
             self._emit(Op.POP, None, s.span)

@@ -55,12 +55,11 @@ class ExprGen:
         self.procs: dict[str, tuple[int, A.ProcDef]] = {}
         self.globals: dict[str, int] = {}
         self.codes: list[Code] = []
-        self.fn: _Fn | None = None
+        self.fn: _Fn = _Fn(Code("<none>", "module", "<none>"), [], False)
 
     # -- helpers ----------------------------------------------------------------------
     @property
     def code(self) -> Code:
-        assert self.fn is not None  # internal invariant, not a runtime check of PL input
         return self.fn.code
 
     def _emit(self, op: Op, arg: Any, span: A.Span) -> int:
@@ -71,7 +70,6 @@ class ExprGen:
 
     def _load(self, name: str, span: A.Span) -> None:
         fn = self.fn
-        assert fn is not None
         for scope in reversed(fn.scopes):
             if name in scope:
                 self._emit(Op.LOAD_LOCAL, scope[name], span)
@@ -83,7 +81,6 @@ class ExprGen:
 
     def _store(self, name: str, span: A.Span) -> None:
         fn = self.fn
-        assert fn is not None
         for scope in reversed(fn.scopes):
             if name in scope:
                 self._emit(Op.STORE_LOCAL, scope[name], span)
