@@ -48,7 +48,7 @@ from fcm.design import Design
 from fcm.mesh import load_mesh, part_mesh
 from fcm.pose import Pose
 
-HIDDEN = Pose.translation(0.0, 0.0, -50.0)
+HIDDEN = Pose.translation(0.0, 0.0, -5.0)
 """Where hidden mocap bodies wait (their geoms are also made fully transparent)."""
 RZ_PI = Pose(position=(0.0, 0.0, 0.0), quaternion=(0.0, 0.0, 0.0, 1.0))
 """A rotation of pi about z: the URDF `base_link` in UR's Base frame."""
@@ -247,6 +247,12 @@ def build_scene(cell: Cell, design: Design | None = None, design_file: Path | No
     spec = mujoco.MjSpec()
     spec.modelname = cell.name
     spec.visual.global_.offwidth, spec.visual.global_.offheight = opts.offscreen
+    # the model's extent sets the clipping planes: take the cell's workspace, not the
+    # bounding box that hidden bodies (parked at HIDDEN) would stretch
+    lo, hi = np.asarray(cell.workspace.min), np.asarray(cell.workspace.max)
+    spec.stat.center = ((lo + hi) / 2).tolist()
+    spec.stat.extent = float(np.linalg.norm(hi - lo) / 2)
+    spec.visual.map.znear = 0.002
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
     spec.visual.headlight.diffuse = [0.5, 0.5, 0.5]
     spec.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
