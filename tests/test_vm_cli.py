@@ -50,6 +50,10 @@ def test_run_null_backend_with_report(tmp_path: Path, capsys: pytest.CaptureFixt
     assert [(s["name"], s["status"], s["error"]) for s in data["steps"]] == [
         ("op1 unload A", "completed", None), ("op2 move", "completed", None), ("op3 move", "completed", None)]
     assert data["parts"] == {"A": {"position": [0.0, 0.0, 0.0], "quaternion": [1.0, 0.0, 0.0, 0.0]}}
+    calls = [(c["name"], c["branch"], c["start"], c["end"]) for c in data["calls"]]
+    assert calls == [("spawn_part", "", 0.0, 0.0), ("execute_trajectory", "1", 0.0, 1.0),
+                     ("execute_trajectory", "2", 0.0, 1.0)]
+    assert data["calls"][1]["args"] == {"robot": "ur_left", "trajectory": []}
 
 
 def test_runtime_failure_exits_1_with_pl_traceback(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

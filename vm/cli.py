@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from fcm.pose import Pose
 from pl_lang.errors import PLError
 from pl_lang.loader import load_file
 from pl_lang.types import value_repr
@@ -42,13 +43,29 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
+def to_json(v: Any) -> Any:
+    """A PL value as JSON: poses as {"position": [...], "quaternion": [...]}."""
+    if isinstance(v, Pose):
+        return {"position": list(v.position), "quaternion": list(v.quaternion)}
+    if isinstance(v, list | tuple):
+        return [to_json(x) for x in v]
+    if isinstance(v, dict):
+        return {str(k): to_json(x) for k, x in v.items()}
+    if v is None or isinstance(v, bool | int | float | str):
+        return v
+    return str(v)
+
+
 def report(result: RunResult, backend: Backend) -> dict[str, Any]:
-    """The JSON report of a run: status, steps, parts, error, instructions, time."""
+    """The JSON report of a run: status, steps, parts, error, instructions, time, and the
+    ability calls if the backend logs them (the null backend does)."""
     parts: dict[str, Any] = {}
     if isinstance(backend, ReportsParts):
         for pid, pose in sorted(backend.part_poses().items()):
             parts[pid] = {"position": list(pose.position), "quaternion": list(pose.quaternion)}
     err = result.error
+    calls = [{"name": c.name, "args": to_json(c.args), "branch": c.branch, "start": c.start, "end": c.end,
+              "cancelled": c.cancelled} for c in getattr(backend, "calls", [])]
     return {
         "status": result.status,
         "steps": [{"name": s.name, "status": s.status, "error": s.error, "branch": s.branch,
@@ -58,6 +75,7 @@ def report(result: RunResult, backend: Backend) -> dict[str, Any]:
                                            "step": err.step, "branch": err.branch},
         "instructions": result.instructions,
         "time": result.time,
+        "calls": calls,
     }
 
 
