@@ -83,11 +83,12 @@ def nearest_in_limits(q: np.ndarray, limits: np.ndarray, q_ref: np.ndarray) -> n
     return out
 
 
-def ik_solutions(flange: np.ndarray, limits: np.ndarray, q_ref: np.ndarray, dh: DH = UR5E_DH) -> list[np.ndarray]:
+def ik_solutions(flange: np.ndarray, limits: np.ndarray, q_ref: np.ndarray, dh: DH = UR5E_DH,
+                 raw: list[np.ndarray] | None = None) -> list[np.ndarray]:
     """Analytic solutions inside `limits`, each at its representative nearest `q_ref`, sorted by
-    joint-space distance to `q_ref` (closest first)."""
+    joint-space distance to `q_ref` (closest first); `raw`: `ur_ik`'s answer if already known."""
     sols = []
-    for q in ur_ik(flange, dh, q6_ref=float(q_ref[5])):
+    for q in raw if raw is not None else ur_ik(flange, dh, q6_ref=float(q_ref[5])):
         s = nearest_in_limits(q, limits, q_ref)
         if s is not None:
             sols.append(s)

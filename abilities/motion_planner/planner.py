@@ -24,6 +24,10 @@ from abilities.motion_planner.world import CollisionWorld, WorldOptions
 from fcm.cell import Cell
 from fcm.pose import Pose
 
+WORLD_CACHE_SIZE = 16
+"""Collision worlds kept per planner, keyed by the moving robot and `CellState.world_key`
+(and the robot's joints when it holds a part: the part's offset to the flange depends on them)."""
+
 
 @dataclass(frozen=True)
 class PlannerOptions:
@@ -66,6 +70,7 @@ class MotionPlanner:
         seed_ompl(self.options.seed)
         self.kin = {r.id: RobotKinematics(cell, r.id) for r in cell.robots}
         self.cache = PlanCache(self.options.cache_size)
+        self._worlds: dict[tuple[object, ...], CollisionWorld] = {}
         self.last_world: CollisionWorld | None = None
         """The collision world of the last query (for inspection and tests)."""
         self.last_path: np.ndarray | None = None
@@ -100,7 +105,15 @@ class MotionPlanner:
         missing = [r for r in self.kin if r not in state.robots]
         if missing:
             raise KeyError(f"cell state has no joints for robot(s) {', '.join(missing)}; it has: {', '.join(state.robots)}")
-        w = CollisionWorld(self.cell, self.kin, state, robot_id, self.options.world)
+        holds = any(p.attached_to in (robot_id, self.cell.robot(robot_id).tool) for p in state.parts)
+        key = (robot_id, state.world_key(robot_id), tuple(state.robots[robot_id]) if holds else None)
+        w = self._worlds.get(key)
+        if w is None:
+            w = CollisionWorld(self.cell, self.kin, state, robot_id, self.options.world)
+            self._worlds[key] = w
+            while len(self._worlds) > WORLD_CACHE_SIZE:
+                self._worlds.pop(next(iter(self._worlds)))
+        w.checks = 0
         self.last_world = w
         return w
 
@@ -126,9 +139,8 @@ class MotionPlanner:
         q0 = np.asarray(state.robots[robot_id], dtype=float)
         if not k.within_limits(q0):
             raise StartInCollision(robot_id, ((f"{robot_id}/joints", "joint_limits"),))
-        pairs = world.colliding_pairs(q0)
-        if pairs:
-            raise StartInCollision(robot_id, tuple(pairs))
+        if not world.is_valid(q0):
+            raise StartInCollision(robot_id, tuple(world.colliding_pairs(q0)))
         return q0, world
 
     def goal_solutions(self, world: CollisionWorld, robot_id: str, target: Pose, q_ref: np.ndarray) -> list[np.ndarray]:
@@ -142,7 +154,7 @@ class MotionPlanner:
             dist = float(np.linalg.norm(wrist - np.array([0.0, 0.0, UR5E_DH.d[0]])))
             raise Unreachable(robot_id, target, f"no IK solution: out of reach (wrist centre {dist:.3f} m from the shoulder; "
                               f"reach {abs(UR5E_DH.a[1]) + abs(UR5E_DH.a[2]):.3f} m)")
-        sols = ik_solutions(flange, k.limits, q_ref)
+        sols = ik_solutions(flange, k.limits, q_ref, raw=raw)
         if not sols:
             raise Unreachable(robot_id, target, f"all {len(raw)} IK solutions outside the joint limits")
         free = [s for s in sols if world.is_valid(s)]
