@@ -5,7 +5,6 @@ PL), and no operation begins before its dependencies have completed."""
 from __future__ import annotations
 
 import json
-import math
 import subprocess
 import sys
 from pathlib import Path
@@ -68,8 +67,9 @@ def expected_calls(op: Operation) -> list[tuple[str, dict[str, Any]]]:
         act = ("screwdriver_pick", {"screwdriver": prm["screwdriver"], "feeder": prm["feeder"], "screw": op.fastener})
         return [*_moves(robot, ("plan_trajectory", off), ("plan_linear", at)), act, *_moves(robot, ("plan_linear", off))]
     if op.kind == "fasten":
-        tcp = _p(prm["hole_pose"]) * Pose.from_xyz_rpy(0, 0, 0, math.pi, 0, 0)
-        off = _t(prm["approach"], prm["approach_distance"]) * tcp
+        # the FCM convention: the hole pose's +z points into the hole, as the TCP's +z does
+        tcp = _p(prm["hole_pose"])
+        off = tcp * Pose.translation(0, 0, -prm["approach_distance"])
         act = ("screwdriver_drive", {"screwdriver": prm["screwdriver"], "fastener": prm["fastener"],
                                      "torque": prm["torque"]})
         return [*_moves(robot, ("plan_trajectory", off), ("plan_linear", tcp)), act, *_moves(robot, ("plan_linear", off))]

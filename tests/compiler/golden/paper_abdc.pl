@@ -41,15 +41,14 @@ proc backed_off(tcp: pose, distance: number) -> pose {
 # ---- fasten.pl (stdlib) ----
 # fasten: drive the screw on the screwdriver into the hole of `fastener`.
 #
-# `hole_pose` is the hole [m], cell frame, its +z the approach axis pointing out of the
-# hole (`approach`, the same axis as a unit vector in the cell frame). The bit's TCP at the
-# hole is the hole pose turned half a turn about x (tool +z into the hole); the bit comes
-# in along the approach axis over `approach_distance` [m], drives up to `torque` [N*m] and
-# retreats along the axis.
+# `hole_pose` is the hole [m], cell frame: its origin at the hole entry, its +z the approach
+# axis pointing into the hole (the FCM fastener convention). The bit's TCP (+z out of the
+# tool, into the work) at the hole is the hole pose itself; the bit comes in along the
+# approach axis over `approach_distance` [m], drives up to `torque` [N*m] and retreats.
 #   robot, screwdriver: resource ids; fastener: the fastener id.
-operation fasten(robot: str, screwdriver: str, fastener: str, hole_pose: pose, approach: list, approach_distance: number, torque: number) {
-    let tcp = hole_pose * rotate(rx: 180 deg)
-    let above = shifted(tcp, approach, approach_distance)
+operation fasten(robot: str, screwdriver: str, fastener: str, hole_pose: pose, approach_distance: number, torque: number) {
+    let tcp = hole_pose
+    let above = backed_off(tcp, approach_distance)
     move_free(robot, above)
     move_linear(robot, tcp)
     screwdriver_drive(screwdriver, fastener, torque)
@@ -166,7 +165,7 @@ program "paper_profiles_v1 ABDC" {
     # level 5
     # op9 (fasten, level 5): screwdriver screwdriver, robot ur_left; join D; after op8, op7
     step "op9 fasten s_ab1" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_ab1", hole_pose: pose(-0.092, -0.012, 0.76, 0.0, 0.0, 0.0), approach: [0.0, 0.0, 1.0], approach_distance: 0.03, torque: 3.0)
+        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_ab1", hole_pose: pose(-0.092, -0.012, 0.76, 0.0, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
     }
     # level 6
     # op10 (pick_screw, level 6): screwdriver screwdriver, feeder feeder_m5, robot ur_left; join D; after op9
@@ -176,7 +175,7 @@ program "paper_profiles_v1 ABDC" {
     # level 7
     # op11 (fasten, level 7): screwdriver screwdriver, robot ur_left; join D; after op10, op9
     step "op11 fasten s_ab2" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_ab2", hole_pose: pose(-0.068, 0.012, 0.76, 0.0, 0.0, 0.0), approach: [0.0, 0.0, 1.0], approach_distance: 0.03, torque: 3.0)
+        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_ab2", hole_pose: pose(-0.068, 0.012, 0.76, 0.0, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
     }
     # level 8: ur_right, ur_left in parallel
     parallel {
@@ -201,7 +200,7 @@ program "paper_profiles_v1 ABDC" {
     # level 10
     # op15 (fasten, level 10): screwdriver screwdriver, robot ur_left; join F; after op14, op13
     step "op15 fasten s_bc1" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_bc1", hole_pose: pose(-0.092, 0.012, 0.8, 0.0, 0.0, 0.0), approach: [0.0, 0.0, 1.0], approach_distance: 0.03, torque: 3.0)
+        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_bc1", hole_pose: pose(-0.092, 0.012, 0.8, 0.0, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
     }
     # level 11
     # op16 (pick_screw, level 11): screwdriver screwdriver, feeder feeder_m5, robot ur_left; join F; after op15
@@ -211,7 +210,7 @@ program "paper_profiles_v1 ABDC" {
     # level 12
     # op17 (fasten, level 12): screwdriver screwdriver, robot ur_left; join F; after op16, op15
     step "op17 fasten s_bc2" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_bc2", hole_pose: pose(-0.068, -0.012, 0.8, 0.0, 0.0, 0.0), approach: [0.0, 0.0, 1.0], approach_distance: 0.03, torque: 3.0)
+        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_bc2", hole_pose: pose(-0.068, -0.012, 0.8, 0.0, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
     }
     # level 13: ur_left, ur_right in parallel
     parallel {
