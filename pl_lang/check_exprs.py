@@ -35,6 +35,7 @@ class ExprChecker:
         self.scopes: list[dict[str, Binding]] = []
         self.loops = 0
         self.in_proc = False
+        self.result: tuple[str, str | None] = ("", None)  # (proc name, declared result type)
         self.in_branch = False
         self.top_level = False
 

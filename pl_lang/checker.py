@@ -106,10 +106,10 @@ class Checker(ExprChecker):
                 seen_default = True
             elif seen_default:
                 self.error(f"parameter '{prm.name}' without default follows one with a default", prm.span)
-        saved = (self.scopes, self.in_proc, self.loops)
-        self.scopes, self.in_proc, self.loops = [scope], True, 0
+        saved = (self.scopes, self.in_proc, self.loops, self.result)
+        self.scopes, self.in_proc, self.loops, self.result = [scope], True, 0, (p.name, p.result)
         self._block(p.body, new_scope=False)
-        self.scopes, self.in_proc, self.loops = saved
+        self.scopes, self.in_proc, self.loops, self.result = saved
 
     def _declare(self, b: Binding) -> None:
         self._name_ok(b.name, b.span)
@@ -201,6 +201,8 @@ class Checker(ExprChecker):
             self.error("'return' inside a parallel branch", s.span, "a branch ends at its closing brace")
         if s.value is not None:
             self._e(s.value)
+            name, declared = self.result
+            self._literal_fits(declared, s.value, f"the result of {name}")
 
     def _fail(self, s: A.Fail) -> None:
         self._e(s.message)

@@ -62,7 +62,7 @@ class Op(IntEnum):
     PARALLEL = 40       # ( -- )                   arg: (branch start pcs, names, join pc)
     BRANCH_END = 41     # ( -- )                   ends the current branch task
     HALT = 42           # ( -- )                   ends the program
-    CHECK_VALUE = 43    # ( v -- v )               arg: (type, binding name)
+    CHECK_VALUE = 43    # ( v -- v )               arg: (type, what the value is)
 
 
 @dataclass

@@ -19,6 +19,8 @@ from vm.codegen_expr import _BINOPS, ExprGen, _Fn, _Loop, end_span
 class CodeGen(ExprGen):
     """Compiles a unit; use `compile_unit`."""
 
+    result_type: str | None = None
+
     # -- driver -----------------------------------------------------------------------
     def run(self) -> Executable:
         program: A.Program | None = None
@@ -55,10 +57,19 @@ class CodeGen(ExprGen):
         for i, prm in enumerate(p.params):
             if prm.type not in (None, "any"):
                 code.emit(Op.CHECK_TYPE, (i, prm.type, prm.name), prm.span)
+        self.result_type = p.result
         self._block(p.body, new_scope=False)
         end = end_span(p.body)
         code.emit(Op.LOAD_CONST, None, end)
+        self._check_result(end)
         code.emit(Op.RETURN, None, end)
+        self.result_type = None
+
+    def _check_result(self, span: A.Span) -> None:
+        """Check the value about to be returned against the proc's declared result type."""
+        t = self.result_type
+        if t is not None and t not in ("any", "none"):
+            self._emit(Op.CHECK_VALUE, (t, f"the result of {self.fn.code.name}"), span)
 
     def _block(self, b: A.Block, new_scope: bool = True) -> None:
         fn = self.fn
@@ -83,7 +94,7 @@ class CodeGen(ExprGen):
         elif isinstance(s, A.Let):
             self._expr(s.value)
             if s.type not in (None, "any"):
-                self._emit(Op.CHECK_VALUE, (s.type, s.name), s.span)
+                self._emit(Op.CHECK_VALUE, (s.type, f"'{s.name}'"), s.span)
             if fn.scopes:
                 slot = fn.new_slot()
                 fn.scopes[-1][s.name] = slot
@@ -149,6 +160,7 @@ class CodeGen(ExprGen):
                 self._emit(Op.LOAD_CONST, None, s.span)
             else:
                 self._expr(s.value)
+            self._check_result(s.span)
             self._close_blocks(0, s.span)
             self._emit(Op.RETURN, None, s.span)
         elif isinstance(s, A.Fail):

@@ -253,7 +253,7 @@ class Machine(Scheduler):
                     return n + 1, _SUSPEND
                 elif op == 43:  # CHECK_VALUE
                     if not is_instance(stack[-1], arg[0]):
-                        raise PLRuntimeError(f"'{arg[1]}' must be {arg[0]}, not {type_name(stack[-1])}")
+                        raise PLRuntimeError(f"{arg[1]} must be {arg[0]}, not {type_name(stack[-1])}")
                 elif op == 41 or op == 42:  # BRANCH_END, HALT
                     frame.pc = pc
                     return n + 1, _FINISH

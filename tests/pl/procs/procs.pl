@@ -89,3 +89,21 @@ print(f([]))  # expect: -1
 ---
 proc f(x: nosuchtype) {  # error: "unknown type 'nosuchtype'"
 }
+---
+proc f() -> int {
+    return "x"  # error: "the result of f must be int, not str"
+}
+---
+proc f(s: str) -> int {
+    return s  # error: "the result of f must be int, not str"
+}
+print(f("a"))
+---
+proc f() -> int {
+}  # error: "the result of f must be int, not none"
+print(f())
+---
+proc f() -> pose {
+    return pose(z: 1)
+}
+print(f().z)  # expect: 1.0
