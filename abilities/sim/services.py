@@ -165,12 +165,22 @@ class SimServices:
         return state.model_copy(update={"allowed_contacts": [*state.allowed_contacts, *extra]})
 
     def _plan(self, kind: str, args: Mapping[str, Any], t: float) -> Result:
-        robot, target = self.twin.robot_id(args["robot"]), args["target"]
+        robot = self.twin.robot_id(args["robot"])
         state = CellState.model_validate(args["state"]) if isinstance(args["state"], dict) and args["state"] \
             else self.cell_state(t)
+        if kind == "joints":
+            goal = args["joints"]
+            if not (isinstance(goal, list) and len(goal) == 6 and all(isinstance(v, int | float) for v in goal)):
+                raise SimError("plan_joints", f"joints must be a list of 6 numbers [rad], got {goal!r}")
+            target = self.planner.fk(robot, [float(v) for v in goal])
+        else:
+            target = args["target"]
         state = self._grasp_contacts(state, robot, target)
         try:
-            traj = (self.planner.plan if kind == "pose" else self.planner.plan_linear)(state, robot, target)
+            if kind == "joints":
+                traj = self.planner.plan_joints(state, robot, [float(v) for v in goal])
+            else:
+                traj = (self.planner.plan if kind == "pose" else self.planner.plan_linear)(state, robot, target)
         except PlanningFailure as e:
             raise self._name_target(e, target, t) from None
         out = [list(q) for q in traj.positions]
@@ -186,6 +196,9 @@ class SimServices:
 
     def do_plan_linear(self, a: Mapping[str, Any], t: float) -> Result:
         return self._plan("linear", a, t)
+
+    def do_plan_joints(self, a: Mapping[str, Any], t: float) -> Result:
+        return self._plan("joints", a, t)
 
     # -- robot controller ----------------------------------------------------------------
     def do_execute_trajectory(self, a: Mapping[str, Any], t: float) -> Result:
