@@ -20,6 +20,7 @@ import sys
 import time
 from collections.abc import Callable
 from dataclasses import replace
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -73,7 +74,7 @@ def random_pairs(planner: MotionPlanner, state: CellState, n: int, seed: int) ->
     move its upper arm from one side to the other through the table, so pairs across that
     divide have no path at all (the arms hanging below the table edge are left out too)."""
     rng = np.random.default_rng(seed)
-    out = []
+    out: list[tuple[str, list[float], list[float]]] = []
     robots = list(planner.kin)
     cell = planner.cell
     top = cell.table.pose.position[2]
@@ -81,7 +82,7 @@ def random_pairs(planner: MotionPlanner, state: CellState, n: int, seed: int) ->
     while len(out) < n:
         rid = robots[len(out) % len(robots)]
         world = planner.world(state, rid)
-        qs = []
+        qs: list[list[float]] = []
         while len(qs) < 2:
             q = rng.uniform(-math.pi, math.pi, 6)
             q[1] = rng.uniform(-math.pi, 0.0)
@@ -122,14 +123,14 @@ def run(cell: Cell, options: PlannerOptions, pairs: list[tuple[str, list[float],
         return traj
 
     for rid, _label, goal in cell_queries(cell):
-        traj = measure(lambda g=goal, r=rid: planner.plan(home, r, g), home, rid)
+        traj = measure(partial(planner.plan, home, rid, goal), home, rid)
         if traj is not None:  # and back home from there
             state = home.with_joints(rid, traj.end)
-            measure(lambda s=state, r=rid: planner.plan_joints(s, r, list(cell.robot(r).home)), state, rid)
+            measure(partial(planner.plan_joints, state, rid, list(cell.robot(rid).home)), state, rid)
     cell_times = list(times)
     for rid, a, b in pairs:
         state = home.with_joints(rid, a)
-        measure(lambda s=state, r=rid, g=b: planner.plan_joints(s, r, g), state, rid)
+        measure(partial(planner.plan_joints, state, rid, b), state, rid)
     all_t = sorted(times)
     return {
         "queries": len(all_t), "cell_queries": len(cell_times), "unreachable_targets": counts["unreachable"],

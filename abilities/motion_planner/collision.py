@@ -81,7 +81,10 @@ def robotiq_2f85_mesh() -> trimesh.Trimesh:
             m = load_mesh(go.meshPath, tuple(float(s) for s in go.meshScale)).copy()
         m.apply_transform(gdata.oMg[i].homogeneous)
         parts.append(m)
-    return trimesh.util.concatenate(parts)
+    merged = trimesh.util.concatenate(parts)
+    if not isinstance(merged, trimesh.Trimesh):
+        raise ValueError(f"{urdf}: the Robotiq 2F-85 collision geometry did not merge into one mesh")
+    return merged
 
 
 def tool_shapes(cell: Cell, tool: Tool) -> list[Shape]:
