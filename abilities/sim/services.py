@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -26,7 +27,7 @@ from abilities.motion_planner import (
 from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.trajectory import time_parametrize
 from abilities.registry import REGISTRY, AbilityRegistry, did_you_mean
-from abilities.sim.context import SimContext, UnknownName
+from abilities.sim.context import SimContext, SimSetupError, UnknownName
 from abilities.sim.scene import screw_size
 from abilities.sim.twin import PartInstance, TwinState
 from fcm.cell import Tool
@@ -66,6 +67,9 @@ class SimServices:
     def __init__(self, ctx: SimContext, planner: MotionPlanner, options: SimOptions | None = None,
                  registry: AbilityRegistry = REGISTRY) -> None:
         self.ctx, self.planner, self.options, self.registry = ctx, planner, options or SimOptions(), registry
+        if ctx.design.source is None:
+            raise SimSetupError(f"design '{ctx.design.name}' was not loaded from a file: its meshes cannot be found")
+        self.design_file: Path = ctx.design.source
         self.twin = TwinState(ctx.cell, planner.kin)
         self.db: dict[str, Any] = {}
         self._trajs: dict[int, tuple[list[list[float]], Trajectory]] = {}
@@ -99,7 +103,7 @@ class SimServices:
         contacts between parts that are both in the cell."""
         d, parts = self.ctx.design, []
         for p in self.twin.parts.values():
-            parts.append(PartState(id=p.id, mesh=str(mesh_path(d.source, d.part(p.id))), scale=d.unit_scale,
+            parts.append(PartState(id=p.id, mesh=str(mesh_path(self.design_file, d.part(p.id))), scale=d.unit_scale,
                                    pose=self.twin.part_pose(p.id, t), attached_to=p.tool,
                                    held_in=p.jig if p.tool else None))
         allowed = [(a, b) for j in d.joints for a, b in [j.parts] if a in self.twin.parts and b in self.twin.parts]
@@ -146,7 +150,7 @@ class SimServices:
     def _gap(self, part: str, pose: Pose, point: np.ndarray) -> float:
         """Distance [m] of `point` (cell frame) from the bounding box of `part` placed at `pose`."""
         local = pose.inverse().apply(np.asarray([point]))[0]
-        lo, hi = part_mesh(self.ctx.design, self.ctx.design.source, self.ctx.design.part(part)).bounds
+        lo, hi = part_mesh(self.ctx.design, self.design_file, self.ctx.design.part(part)).bounds
         return float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi))))
 
     def _grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:

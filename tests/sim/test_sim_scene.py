@@ -10,6 +10,7 @@ import abilities.sim  # noqa: F401
 from abilities.motion_planner.kinematics import RobotKinematics
 from abilities.sim.scene import CellScene, build_scene, screw_size
 from fcm.loaders import load_cell, load_design
+from fcm.mesh import part_mesh
 from fcm.pose import Pose
 
 
@@ -63,13 +64,13 @@ def test_parts_are_hidden_until_placed(scene: CellScene) -> None:
     np.testing.assert_allclose(got.matrix(), target.matrix(), atol=1e-9)
     assert scene.model.geom_rgba[g][3] == 1.0
     # the mesh is drawn where the part is: its world bounding box centre matches
-    verts = scene.model.mesh_vert[scene.model.mesh_vertadr[scene.model.geom_dataid[g]]:][:scene.model.mesh_vertnum[scene.model.geom_dataid[g]]]
+    mesh = scene.model.geom_dataid[g]
+    start, count = scene.model.mesh_vertadr[mesh], scene.model.mesh_vertnum[mesh]
+    verts = scene.model.mesh_vert[start:start + count]
     world = scene.data.geom_xpos[g] + verts @ scene.data.geom_xmat[g].reshape(3, 3).T
-    from fcm.mesh import part_mesh
 
-    design = scene.design
-    assert design is not None
-    expected = target.apply(part_mesh(design, design.source, design.part("A")).vertices)
+    design = load_design(DESIGN)
+    expected = target.apply(part_mesh(design, DESIGN, design.part("A")).vertices)
     np.testing.assert_allclose(world.min(axis=0), expected.min(axis=0), atol=1e-5)
     np.testing.assert_allclose(world.max(axis=0), expected.max(axis=0), atol=1e-5)
     scene.set_part("A", None)
