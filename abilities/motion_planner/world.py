@@ -6,8 +6,7 @@ joint vector, and the moving robot's fixed base. Moving objects: the moving robo
 (airo-models collision meshes), its tool, and the parts attached to it (rigidly to the flange,
 at the offset they have in the given state).
 
-Allowed contacts: adjacent links (and the pairs `DEFAULT_ALLOWED_LINKS` that touch at every
-configuration), a robot base and the table, a held part and its gripper, a held part and the
+Allowed contacts: adjacent links (and the pairs `DEFAULT_ALLOWED_LINKS` that never collide), a robot base and the table, a held part and its gripper, a held part and the
 jig it leaves (`held_in` while `attached_to`), and `CellState.allowed_contacts`.
 """
 
@@ -29,10 +28,10 @@ LINKS: tuple[str, ...] = ("base_link_inertia", "shoulder_link", "upper_arm_link"
                           "wrist_1_link", "wrist_2_link", "wrist_3_link")
 """UR5e links in chain order; link i rides on joint i (0 = the fixed base)."""
 
-DEFAULT_ALLOWED_LINKS: tuple[tuple[str, str], ...] = ()
-"""Non-adjacent link pairs whose collision meshes touch at every configuration: never checked.
-Sampling 3000 random configurations of the airo-models meshes found none (every non-adjacent
-pair is free at q = 0 and at home), so the list is empty."""
+DEFAULT_ALLOWED_LINKS: tuple[tuple[str, str], ...] = (("forearm_link", "wrist_2_link"), ("wrist_1_link", "wrist_3_link"))
+"""Non-adjacent link pairs never checked: in 20000 uniformly random configurations of a bare
+arm (airo-models collision meshes) these two pairs never collided, while every other
+non-adjacent pair did (61 to 4207 times): the method of MoveIt's setup assistant ("Never")."""
 
 
 @dataclass(frozen=True)
