@@ -23,7 +23,7 @@ from abilities.motion_planner import MotionPlanner, PlannerOptions
 from abilities.registry import REGISTRY, AbilityRegistry
 from abilities.sim.context import SimContext, SimSetupError, load_context
 from abilities.sim.scene import CellScene, SceneOptions, build_scene
-from abilities.sim.services import SimError, SimOptions, SimServices
+from abilities.sim.services import MotionCollision, SimError, SimOptions, SimServices
 from fcm.errors import FCMError
 from fcm.pose import Pose
 from vm.backend import AbilityCall, CallRecord, Completion
@@ -84,7 +84,7 @@ class SimBackend:
                 self._moving[call.id] = str(call.args["robot"])
         except Exception as e:  # the ability's failure is the call's error, reported by the VM
             completion = Completion(call.id, None, e)
-            duration = 0.0
+            duration = e.after if isinstance(e, MotionCollision) else 0.0
         heapq.heappush(self._heap, (self._now + duration, call.id, completion))
 
     def wait_next(self) -> Completion:

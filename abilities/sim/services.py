@@ -28,6 +28,7 @@ from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.trajectory import time_parametrize
 from abilities.registry import REGISTRY, AbilityRegistry, did_you_mean
 from abilities.sim.context import SimContext, SimSetupError, UnknownName
+from abilities.sim.motion_check import Contact, first_contact
 from abilities.sim.scene import screw_size
 from abilities.sim.twin import PartInstance, TwinState
 from fcm.cell import Tool
@@ -43,6 +44,21 @@ class SimError(RuntimeError):
         self.ability = ability
 
 
+class MotionCollision(SimError):
+    """`robot` hit something `after` [s] into its trajectory (at simulated `time` [s]):
+    `pairs` are the objects in contact. The robot stopped at its last free sample."""
+
+    def __init__(self, robot: str, contact: Contact) -> None:
+        pairs = ", ".join(f"{a}-{b}" for a, b in contact.pairs)
+        super().__init__("execute_trajectory", f"robot '{robot}' collides {contact.after:.3f} s into its trajectory "
+                         f"(t = {contact.time:.3f} s): {pairs}; it stopped there (another robot moved after "
+                         "this trajectory was planned?)")
+        self.robot = robot
+        self.after = contact.last_free
+        self.time = contact.time
+        self.pairs = contact.pairs
+
+
 @dataclass(frozen=True)
 class SimOptions:
     """Tolerances [m, rad] of the twin's checks.
@@ -50,12 +66,16 @@ class SimOptions:
     `grasp_tolerance`: the gripper TCP may be this far outside the part's bounding box when
     it closes; `reach_tolerance`: the screwdriver TCP this far from the feeder or the hole;
     `start_tolerance` [rad]: a trajectory must start this close to the robot's joints;
-    `near_distance`: a failed target is named after the nearest object within it."""
+    `near_distance`: a failed target is named after the nearest object within it.
+    `check_motion`: check every trajectory, sampled every `check_step` [s], against the other
+    robots' motions as they run (`motion_check.py`)."""
 
     grasp_tolerance: float = 0.02
     reach_tolerance: float = 0.05
     start_tolerance: float = 1e-3
     near_distance: float = 0.1
+    check_motion: bool = True
+    check_step: float = 0.05
 
 
 Result = tuple[Any, float]
@@ -153,7 +173,7 @@ class SimServices:
         lo, hi = part_mesh(self.ctx.design, self.design_file, self.ctx.design.part(part)).bounds
         return float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi))))
 
-    def _grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:
+    def grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:
         """`state` plus (gripper, part) allowed contacts for every free part whose bounding box
         (grown by `grasp_tolerance`) holds the start or the target TCP: moving the TCP into a
         part is grasping it, moving it out is leaving it after a release."""
@@ -179,7 +199,7 @@ class SimServices:
             target = self.planner.fk(robot, [float(v) for v in goal])
         else:
             target = args["target"]
-        state = self._grasp_contacts(state, robot, target)
+        state = self.grasp_contacts(state, robot, target)
         try:
             if kind == "joints":
                 traj = self.planner.plan_joints(state, robot, [float(v) for v in goal])
@@ -218,7 +238,14 @@ class SimServices:
         if gap > self.options.start_tolerance:
             raise SimError("execute_trajectory", f"trajectory starts {gap:.4f} rad from robot '{robot}''s joints "
                            f"{np.round(q, 4).tolist()}; plan from the current cell state")
-        end = self.twin.start_motion(robot, t, np.asarray(traj.times, dtype=float), traj.array())
+        times, positions = np.asarray(traj.times, dtype=float), traj.array()
+        if self.options.check_motion:
+            hit = first_contact(self, robot, traj, t, self.options.check_step)
+            if hit is not None:
+                keep = max(1, int(np.searchsorted(times, hit.last_free, side="right")))
+                self.twin.start_motion(robot, t, times[:keep], positions[:keep])
+                raise MotionCollision(robot, hit)
+        end = self.twin.start_motion(robot, t, times, positions)
         return None, end - t
 
     def do_get_robot_pose(self, a: Mapping[str, Any], t: float) -> Result:

@@ -11,7 +11,7 @@ from sim_fixtures import CELL, DESIGN, Caller
 from abilities.motion_planner import StartInCollision, Unreachable
 from abilities.sim.backend import SimBackend, from_files
 from abilities.sim.context import UnknownName
-from abilities.sim.services import SimError
+from abilities.sim.services import MotionCollision, SimError, SimOptions
 from fcm.loaders import load_tooling
 from fcm.pose import Pose
 from vm.backend import Backend, ReportsParts
@@ -95,11 +95,31 @@ def test_two_robots_move_at_the_same_time(backend: SimBackend, call: Caller) -> 
     rec = {c.id: c for c in backend.calls}
     assert rec[a].start == rec[b].start == 0.0
     assert 0.0 < t_short < t_long
-    # overlapped: the run takes the longer motion, not the sum
-    one = from_files(CELL, DESIGN)
-    Caller(one)("execute_trajectory", robot="ur_right", trajectory=long)
-    assert t_long == pytest.approx(one.now())
+    # overlapped: the run takes the longer motion, not the sum of both
+    seq = from_files(CELL, DESIGN)
+    Caller(seq)("execute_trajectory", robot="ur_left", trajectory=short)
+    Caller(seq)("execute_trajectory", robot="ur_right", trajectory=long)
+    assert t_long == pytest.approx(seq.now() - t_short)
     assert call("get_cell_state")["robots"]["ur_right"][0] == pytest.approx(-1.5)
+
+
+def test_a_motion_into_the_other_robot_stops_at_the_contact(backend: SimBackend, call: Caller) -> None:
+    # ur_left at home; ur_right swinging its shoulder by -1.5 rad sweeps its gripper through
+    # the screwdriver (in the parallel test above ur_left had turned away first)
+    home = backend.ctx.cell.robot("ur_right").home
+    cid = call.start("execute_trajectory", robot="ur_right", trajectory=[home, [-1.5, *home[1:]]])
+    c = call.wait()
+    assert c.call_id == cid and isinstance(c.error, MotionCollision)
+    assert ("gripper", "screwdriver") in c.error.pairs
+    assert backend.now() == pytest.approx(c.error.after)
+    assert 0.0 < c.error.after < c.error.time
+    q = call("get_cell_state")["robots"]["ur_right"][0]
+    assert -1.5 < q < 0.0
+    assert backend.services.planner.check_state(backend.services.cell_state(backend.now())) == []
+    # without the check the twin would run straight through
+    unchecked = SimBackend(backend.ctx, options=SimOptions(check_motion=False))
+    Caller(unchecked)("execute_trajectory", robot="ur_right", trajectory=[home, [-1.5, *home[1:]]])
+    assert unchecked.services.twin.joints("ur_right", unchecked.now())[0] == pytest.approx(-1.5)
 
 
 def test_cancel_stops_the_robot_where_it_is(backend: SimBackend, call: Caller) -> None:
