@@ -120,12 +120,16 @@ def test_goal_in_collision(planner: MotionPlanner, home: CellState) -> None:
 
 
 def test_no_plan_carries_time_spent(cell: Cell, home: CellState) -> None:
-    planner = MotionPlanner(cell, PlannerOptions(seed=3, try_direct=False, timeout=1e-4))
-    goal = [0.9, -1.2, 1.5, -1.87, -1.57, 0.0]
+    """A free goal the arm cannot get to: the upper arm points backwards (shoulder lift 3.05
+    rad) and from home (-pi/2) every way to it sweeps the upper arm through the table."""
+    planner = MotionPlanner(cell, PlannerOptions(seed=3, timeout=0.3))
+    goal = [2.42, 3.05, 1.99, -1.55, -1.94, 0.16]
+    assert planner.world(home, "ur_right").is_valid(np.asarray(goal))
     with pytest.raises(NoPlan) as e:
         planner.plan_joints(home, "ur_right", goal)
     assert e.value.robot == "ur_right" and e.value.target == tuple(goal)
-    assert 0 < e.value.time_spent < 1.0
+    assert 0.25 < e.value.time_spent < 1.0
+    assert "RRTConnect" in e.value.reason
 
 
 def test_other_planners_by_option(cell: Cell, home: CellState) -> None:
