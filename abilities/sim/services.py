@@ -9,7 +9,6 @@ gripper far from its part, driving a screw the bit does not hold) raises `SimErr
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,35 +27,14 @@ from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.trajectory import time_parametrize
 from abilities.registry import REGISTRY, AbilityRegistry, did_you_mean
 from abilities.sim.context import SimContext, SimSetupError, UnknownName
-from abilities.sim.motion_check import Contact, first_contact
+from abilities.sim.errors import MotionCollision, SimError
+from abilities.sim.frames import FrameServices
+from abilities.sim.motion_check import first_contact
 from abilities.sim.scene import screw_size
 from abilities.sim.twin import PartInstance, TwinState
 from fcm.cell import Tool
 from fcm.mesh import mesh_path, part_mesh
 from fcm.pose import Pose
-
-
-class SimError(RuntimeError):
-    """An ability the twin refuses: `ability` and a message saying what is wrong."""
-
-    def __init__(self, ability: str, message: str) -> None:
-        super().__init__(message)
-        self.ability = ability
-
-
-class MotionCollision(SimError):
-    """`robot` hit something `after` [s] into its trajectory (at simulated `time` [s]):
-    `pairs` are the objects in contact. The robot stopped at its last free sample."""
-
-    def __init__(self, robot: str, contact: Contact) -> None:
-        pairs = ", ".join(f"{a}-{b}" for a, b in contact.pairs)
-        super().__init__("execute_trajectory", f"robot '{robot}' collides {contact.after:.3f} s into its trajectory "
-                         f"(t = {contact.time:.3f} s): {pairs}; it stopped there (another robot moved after "
-                         "this trajectory was planned?)")
-        self.robot = robot
-        self.after = contact.last_free
-        self.time = contact.time
-        self.pairs = contact.pairs
 
 
 @dataclass(frozen=True)
@@ -81,7 +59,7 @@ class SimOptions:
 Result = tuple[Any, float]
 
 
-class SimServices:
+class SimServices(FrameServices):
     """Ability handlers over a `TwinState` (see the module docstring)."""
 
     def __init__(self, ctx: SimContext, planner: MotionPlanner, options: SimOptions | None = None,
@@ -129,21 +107,6 @@ class SimServices:
         allowed = [(a, b) for j in d.joints for a, b in [j.parts] if a in self.twin.parts and b in self.twin.parts]
         return CellState(robots={r: self.twin.joints(r, t).tolist() for r in self.twin.rest}, parts=parts,
                          allowed_contacts=allowed)
-
-    def named_poses(self, t: float) -> dict[str, Pose]:
-        """Every named frame at `t` (see `get_transform`)."""
-        c = self.ctx.cell
-        out: dict[str, Pose] = {"world": Pose(), "cell": Pose(), "table": c.table.pose}
-        for r in c.robots:
-            out[r.id] = out[f"{r.id}/base"] = r.base
-            out[f"{r.id}/flange"] = self.twin.flange(r.id, t)
-            out[f"{r.id}/tcp"] = self.twin.tcp(r.id, t)
-            if r.tool:
-                out[r.tool] = out[f"{r.id}/tcp"]
-        out |= {j.id: j.pose for j in c.jigs} | {f.id: f.pose for f in c.screw_feeders}
-        out |= {f.id: self.ctx.fastener_pose(f.id) for f in self.ctx.design.fasteners}
-        out |= self.twin.part_poses(t)
-        return out
 
     def _name_target(self, e: PlanningFailure, target: Pose, t: float) -> PlanningFailure:
         p = np.asarray(target.position)
@@ -311,39 +274,3 @@ class SimServices:
         del self.twin.screw_on_bit[tool.id]
         self.twin.screws[f.id] = hole
         return None, self._nominal("screwdriver_drive")
-
-    # -- jig controller, assembly service, transform service -----------------------------
-    def do_spawn_part(self, a: Mapping[str, Any], t: float) -> Result:
-        part, jig = self.ctx.part(a["part"]), a["jig"]
-        if part in self.twin.parts:
-            raise SimError("spawn_part", f"part '{part}' is already in the cell")
-        self.twin.parts[part] = PartInstance(part, self.ctx.jig_part_pose(jig, part), jig=jig)
-        return None, self._nominal("spawn_part")
-
-    def do_jig_part_pose(self, a: Mapping[str, Any], t: float) -> Result:
-        return self.ctx.jig_part_pose(a["jig"], a["part"]), 0.0
-
-    def do_part_assembly_pose(self, a: Mapping[str, Any], t: float) -> Result:
-        return self.ctx.part_assembly_pose(a["part"]), 0.0
-
-    def do_fastener_pose(self, a: Mapping[str, Any], t: float) -> Result:
-        return self.ctx.fastener_pose(a["fastener"]), 0.0
-
-    def do_fastener_info(self, a: Mapping[str, Any], t: float) -> Result:
-        f = self.ctx.design.fasteners[self.ctx.fastener(a["fastener"])]
-        return {"id": f.id, "joint": f.joint, "screw": f.model, "torque": f.torque, "length": screw_size(f.model)[1]}, 0.0
-
-    def do_get_transform(self, a: Mapping[str, Any], t: float) -> Result:
-        named = self.named_poses(t)
-        for key in ("frame", "relative_to"):
-            if a[key] not in named:
-                raise UnknownName(f"frame '{a[key]}' does not exist{did_you_mean(a[key], named)}; available: {', '.join(named)}")
-        return named[a["relative_to"]].inverse() * named[a["frame"]], 0.0
-
-    # -- database ------------------------------------------------------------------------
-    def do_db_publish(self, a: Mapping[str, Any], t: float) -> Result:
-        self.db[str(a["topic"])] = copy.deepcopy(a["value"])
-        return None, 0.0
-
-    def do_db_get(self, a: Mapping[str, Any], t: float) -> Result:
-        return copy.deepcopy(self.db.get(str(a["topic"]))), 0.0
