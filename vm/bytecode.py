@@ -53,7 +53,7 @@ class Op(IntEnum):
     CALL_ABILITY = 31   # ( a1..an -- result )     arg: (Ability, n); suspends the task
     RETURN = 32         # ( v -- )                 returns v to the caller
     CHECK_TYPE = 33     # ( -- )                   arg: (slot, type, param name)
-    STEP_BEGIN = 34     # ( name -- )              opens a step block
+    STEP_BEGIN = 34     # ( name -- )              arg: pc after the step's end; opens a step block
     STEP_END = 35       # ( -- )                   closes the innermost step (completed)
     TRY_BEGIN = 36      # ( -- )                   arg: handler pc; the handler starts with ( -- err )
     TRY_END = 37        # ( -- )                   pops the innermost try block

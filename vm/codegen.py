@@ -190,11 +190,12 @@ class CodeGen(ExprGen):
             self.code.patch(j, self._here())
         elif isinstance(s, A.Step):
             self._expr(s.name)
-            self._emit(Op.STEP_BEGIN, None, s.span)
+            begin = self._emit(Op.STEP_BEGIN, None, s.span)
             fn.blocks.append(Op.STEP_END)
             self._block(s.body)
             fn.blocks.pop()
             self._emit(Op.STEP_END, None, end_span(s.body))
+            self.code.patch(begin, self._here())  # where a skipped step continues
         elif isinstance(s, A.Parallel):
             par = self._emit(Op.PARALLEL, None, s.span)
             starts: list[int] = []

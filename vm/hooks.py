@@ -22,7 +22,9 @@ class Action(Enum):
 
 @dataclass(frozen=True)
 class StepEvent:
-    """A step boundary: `kind` is "begin", "completed", "failed" or "cancelled"."""
+    """A step boundary: `kind` is "begin", "completed", "failed", "cancelled" or
+    "skipped"; `time` is backend time [s]; `seq` is the step's index in the run's step
+    list (the same for its begin and its end); `span` is the `step` header."""
 
     kind: str
     name: str
@@ -30,6 +32,8 @@ class StepEvent:
     branch: str
     time: float
     error: str | None = None
+    seq: int = -1
+    span: Span | None = None
 
 
 class Hooks:
@@ -42,6 +46,35 @@ class Hooks:
 
     def on_line(self, task: int, span: Span) -> Action:
         return Action.CONTINUE
+
+    def skip_step(self, event: StepEvent) -> bool:
+        """Asked with the "begin" event before a step's body runs: true skips the body
+        (the step is recorded as "skipped" and `on_step` gets a "skipped" event instead
+        of "begin"). Used by `plvm --resume` (`vm.journal`)."""
+        return False
+
+
+class HookChain(Hooks):
+    """Several hooks as one: every hook sees every event; the run pauses if any hook
+    asks to, and a step is skipped if any hook skips it."""
+
+    def __init__(self, *hooks: Hooks) -> None:
+        self.hooks = hooks
+
+    @property
+    def wants_lines(self) -> bool:  # type: ignore[override]
+        return any(h.wants_lines for h in self.hooks)
+
+    def on_step(self, event: StepEvent) -> Action:
+        actions = [h.on_step(event) for h in self.hooks]
+        return Action.PAUSE if Action.PAUSE in actions else Action.CONTINUE
+
+    def on_line(self, task: int, span: Span) -> Action:
+        actions = [h.on_line(task, span) for h in self.hooks if h.wants_lines]
+        return Action.PAUSE if Action.PAUSE in actions else Action.CONTINUE
+
+    def skip_step(self, event: StepEvent) -> bool:
+        return any([h.skip_step(event) for h in self.hooks])
 
 
 @dataclass

@@ -230,6 +230,7 @@ class Machine(Scheduler):
                     frame.pc = pc
                     if self._open_step(task, frame, pop()) == _PAUSE:
                         return n + 1, _PAUSE
+                    pc = frame.pc  # past the step's end if a hook skipped it
                 elif op == 35:  # STEP_END
                     blk = frame.blocks.pop()
                     if blk.step is not None:

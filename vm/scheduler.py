@@ -278,13 +278,20 @@ class Scheduler:
     def _open_step(self, task: Task, frame: Frame, name: Any) -> int:
         if type(name) is not str:
             raise PLRuntimeError(f"step name must be str, not {type_name(name)}")
-        rec = StepRecord(name, task.id, task.branch, self.backend.now())
+        span = frame.code.spans[frame.pc - 1]
+        rec = StepRecord(name, task.id, task.branch, self.backend.now(), seq=len(self.steps), span=span)
         self.steps.append(rec)
+        hooks = self.hooks
+        if hooks is not None:
+            ev = StepEvent("begin", name, task.id, task.branch, rec.start, seq=rec.seq, span=span)
+            if hooks.skip_step(ev):  # the body does not run: continue after the step
+                rec.status, rec.end = "skipped", rec.start
+                frame.pc = frame.code.instrs[frame.pc - 1][1]
+                ev = StepEvent("skipped", name, task.id, task.branch, rec.start, seq=rec.seq, span=span)
+                return _PAUSE if hooks.on_step(ev) is Action.PAUSE else _SLICE_END
         frame.blocks.append(Block(STEP, step=rec))
-        if self.hooks is not None:
-            ev = StepEvent("begin", name, task.id, task.branch, rec.start)
-            if self.hooks.on_step(ev) is Action.PAUSE:
-                return _PAUSE
+        if hooks is not None and hooks.on_step(ev) is Action.PAUSE:
+            return _PAUSE
         return _SLICE_END
 
     def _close_step(self, task: Task, rec: StepRecord, status: str, error: str | None) -> None:
@@ -292,7 +299,7 @@ class Scheduler:
         rec.error = error
         rec.end = self.backend.now()
         if self.hooks is not None:
-            self.hooks.on_step(StepEvent(status, rec.name, task.id, task.branch, rec.end, error))
+            self.hooks.on_step(StepEvent(status, rec.name, task.id, task.branch, rec.end, error, rec.seq, rec.span))
 
     def _ability_call(self, task: Task, ability: Any, values: list[Any]) -> AbilityCall:
         """The call of `ability` with positional `values`, type-checked."""

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any
 
+from pl_lang.ast import Span
 from vm.backend import AbilityCall
 from vm.bytecode import Code
 
@@ -29,8 +30,9 @@ class TaskState(Enum):
 
 @dataclass
 class StepRecord:
-    """One executed step: status "running", "completed", "failed" or "cancelled";
-    times are backend time [s]."""
+    """One executed step: status "running", "completed", "failed", "cancelled" or
+    "skipped" (a hook's `skip_step` said so: its body did not run); times are backend
+    time [s]; `seq` is its index in the run's step list, `span` the `step` header."""
 
     name: str
     task: int
@@ -39,6 +41,8 @@ class StepRecord:
     status: str = "running"
     error: str | None = None
     end: float | None = None
+    seq: int = -1
+    span: Span | None = None
 
     def as_dict(self) -> dict[str, Any]:
         return {"name": self.name, "status": self.status, "error": self.error,
