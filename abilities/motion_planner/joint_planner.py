@@ -127,7 +127,7 @@ def plan_joint_path(valid: Callable[[np.ndarray], bool], start: np.ndarray, goal
     if simplify:
         ps = og.PathSimplifier(si)
         ps.reduceVertices(sol)
-        ps.shortcutPath(sol) if hasattr(ps, "shortcutPath") else ps.ropeShortcutPath(sol)
+        ps.ropeShortcutPath(sol)
         ps.reduceVertices(sol)
     path = np.array([[sol.getState(k)[i] for i in range(6)] for k in range(sol.getStateCount())])
     return JointPlanResult(path, time.perf_counter() - t0, False)
