@@ -52,8 +52,11 @@ def _write(path: Path, text: str) -> None:
 def link_main(argv: list[str]) -> int:
     args = _parser().parse_args(argv)
     out_name = Path(args.output).name if args.output else "assembly.pl"
+    # the program names its BOP relative to itself, so `plvm --backend sim` finds cell and design
+    out_dir = Path(args.output).resolve().parent if args.output else Path.cwd()
+    bop_ref = Path(os.path.relpath(Path(args.bop).resolve(), out_dir)).as_posix()
     try:
-        linked = link_file(args.bop, tuple(args.templates), output_name=out_name)
+        linked = link_file(args.bop, tuple(args.templates), output_name=out_name, bop_ref=bop_ref)
     except CheckFailed as e:
         print(f"plc: {e}", file=sys.stderr)
         for r in e.rendered:

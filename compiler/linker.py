@@ -123,8 +123,12 @@ def _program(bop: BOP, levels: list[Level], calls: dict[str, str], index: dict[s
 
 
 def link(bop: BOP, templates: TemplateSet | None = None, *, bop_file: str = "bop.json",
-         output_name: str = "assembly.pl", registry: AbilityRegistry = REGISTRY, check: bool = True) -> Linked:
+         output_name: str = "assembly.pl", registry: AbilityRegistry = REGISTRY, check: bool = True,
+         bop_ref: str | None = None) -> Linked:
     """Link `bop` with `templates` (default: the stdlib) into one formatted PL program.
+
+    With `bop_ref` (the BOP's path relative to the program), the header carries a line
+    `# bop: PATH`, by which `plvm --backend sim` finds the BOP, its cell and its design.
 
     Raises `UnknownKind`, `MissingParameter`, `BadValue`, `ScheduleError`,
     `TemplateError`, and (with `check`) `CheckFailed` if the result fails the PL checker.
@@ -149,6 +153,8 @@ def link(bop: BOP, templates: TemplateSet | None = None, *, bop_file: str = "bop
         f"# {len(bop.operations)} operations on {len(levels)} levels). Edit the BOP or the templates, not this file.",
         "# Templates: " + ", ".join(f"{f.name} ({f.origin})" for f in files) + ".",
     ]
+    if bop_ref is not None:
+        lines.append(f"# bop: {bop_ref}")
     for f in files:
         lines += [f"# ---- {f.name} ({f.origin}) ----", f.body_without_imports(), ""]
     lines += _program(bop, levels, calls, index)
@@ -206,11 +212,11 @@ def load_bop_for(path: str | Path, templates: TemplateSet) -> BOP:
 
 
 def link_file(bop_path: str | Path, template_dirs: tuple[str | Path, ...] = (), *,
-              output_name: str = "assembly.pl", check: bool = True) -> Linked:
+              output_name: str = "assembly.pl", check: bool = True, bop_ref: str | None = None) -> Linked:
     """Load `bop_path` and link it with the templates of `template_dirs` and the stdlib."""
     ts = TemplateSet(template_dirs)
     bop = load_bop_for(bop_path, ts)
-    return link(bop, ts, bop_file=str(bop_path), output_name=output_name, check=check)
+    return link(bop, ts, bop_file=str(bop_path), output_name=output_name, check=check, bop_ref=bop_ref)
 
 
 __all__ = ["LinkError", "Linked", "check_program", "link", "link_file", "load_bop_for", "step_name"]

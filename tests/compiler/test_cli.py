@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from typing import Any
 
@@ -44,7 +45,12 @@ def test_writes_the_program_and_prints_it_without_o(tmp_path: Path, capsys: pyte
     out = tmp_path / "assembly.pl"
     assert _run(capsys, str(PAPER), "-o", str(out)) == (0, "", "")
     code, stdout, _ = _run(capsys, str(PAPER))
-    assert code == 0 and stdout == out.read_text(encoding="utf-8") == (GOLDEN / "paper_abdc.pl").read_text(encoding="utf-8")
+    golden = (GOLDEN / "paper_abdc.pl").read_text(encoding="utf-8")
+    # each names the BOP relative to where the program is: the output's folder, or the cwd
+    here = Path(os.path.relpath(PAPER, Path.cwd())).as_posix()
+    there = Path(os.path.relpath(PAPER, tmp_path)).as_posix()
+    assert code == 0 and stdout == golden.replace("# bop: paper_abdc.bop.json", f"# bop: {here}")
+    assert out.read_text(encoding="utf-8") == golden.replace("# bop: paper_abdc.bop.json", f"# bop: {there}")
 
 
 def test_check_links_and_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -22,8 +22,9 @@ def test_the_paper_bop_and_a_transfer_are_among_the_golden_cases() -> None:
 @pytest.mark.parametrize("name", CASES)
 def test_linking_gives_the_expected_program(name: str) -> None:
     expected = (GOLDEN / f"{name}.pl").read_text(encoding="utf-8")
-    linked = link_file(GOLDEN / f"{name}.bop.json")
+    linked = link_file(GOLDEN / f"{name}.bop.json", bop_ref=f"{name}.bop.json")
     assert linked.text == expected
+    assert f"\n# bop: {name}.bop.json\n" in expected
 
 
 @pytest.mark.parametrize("name", CASES)
