@@ -1,16 +1,19 @@
 """`plvm`: run a PL program, or print its bytecode.
 
     plvm PROGRAM.pl [--backend null] [--report report.json] [--calls]
+                    [--journal run.jsonl | --resume run.jsonl] [--repl]
     plvm --disasm PROGRAM.pl
 
-Exit codes: 0 the program completed, 1 it failed at run time (a step failed), 2 bad
-input (unreadable file, PL syntax or check error, unknown backend). Bad input never gives
+Exit codes: 0 the program completed, 1 it failed at run time (a step failed) or was
+stopped in the debugger, 2 bad input (unreadable file, PL syntax or check error, unknown
+backend, a journal that is unreadable or made from another program). Bad input never gives
 a Python traceback: one message `file:line:col: message`, the source line and a caret.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -23,6 +26,7 @@ from pl_lang.types import value_repr
 from vm.backend import Backend, ReportsParts
 from vm.backends import UnknownBackend, available, get_factory
 from vm.bytecode import disassemble
+from vm.journal import Journal, JournalError
 from vm.machine import DEFAULT_MAX_DEPTH, DEFAULT_MAX_INSTRUCTIONS, Machine, RunResult
 from vm.run import build
 
@@ -40,6 +44,11 @@ def _parser() -> argparse.ArgumentParser:
                     help="instruction budget (default %(default)s)")
     ap.add_argument("--max-depth", type=int, default=DEFAULT_MAX_DEPTH,
                     help="recursion limit in calls (default %(default)s)")
+    journal = ap.add_mutually_exclusive_group()
+    journal.add_argument("--journal", metavar="FILE", help="write the step journal (JSON lines) to FILE")
+    journal.add_argument("--resume", metavar="FILE",
+                         help="re-run, skipping the steps the journal FILE records as completed; appends to FILE")
+    ap.add_argument("--repl", action="store_true", help="run under the interactive debugger (commands on stdin)")
     return ap
 
 
@@ -108,6 +117,15 @@ def main(argv: list[str] | None = None) -> int:
             print(f"--backend-option {kv!r}: expected KEY=VALUE", file=sys.stderr)
             return 2
         options[key] = value
+    journal: Journal | None = None
+    try:
+        if args.resume:
+            journal = Journal.resume(Path(args.resume), unit, args.program)
+        elif args.journal:
+            journal = Journal.create(Path(args.journal), unit, args.program)
+    except JournalError as e:
+        print(f"plvm: {e}", file=sys.stderr)
+        return 2
     try:
         backend = get_factory(args.backend)(options)
     except UnknownBackend as e:
@@ -116,8 +134,18 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError) as e:
         print(f"plvm: backend '{args.backend}' could not start: {e}", file=sys.stderr)
         return 2
-    machine = Machine(exe, backend, max_instructions=args.max_instructions, max_depth=args.max_depth)
-    result = machine.run()
+    if args.repl:
+        from vm.repl import run_repl
+        result = run_repl(unit, backend, hooks=journal, max_instructions=args.max_instructions,
+                          max_depth=args.max_depth)
+    else:
+        machine = Machine(exe, backend, max_instructions=args.max_instructions, max_depth=args.max_depth,
+                          hooks=journal)
+        result = machine.run()
+    if result.status == "paused":  # quit in the debugger
+        result = dataclasses.replace(result, status="stopped")
+    if journal is not None:
+        journal.close(result.status, backend.now())
     sys.stdout.flush()
     if args.calls:
         _log_calls(backend)

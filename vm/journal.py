@@ -1,0 +1,323 @@
+"""The step journal (`plvm --journal FILE`) and resuming from it (`plvm --resume FILE`).
+
+A journal is a JSON-lines file, one object per line, flushed line by line (a crash leaves
+a valid prefix):
+
+* `{"event": "run", "journal": 1, "program": "p.pl", "sha256": "…", "resume": false,
+  "wall": 1765682000.0}` opens every run (a resumed run appends its own);
+* one line per step event: `{"event": "begin" | "completed" | "failed" | "cancelled" |
+  "skipped", "step": "op1 unload A", "span": "p.pl:5:5", "occurrence": 0, "branch": "",
+  "time": 0.0, "wall": 1765682000.1, "error": null}` with `time` the backend time [s]
+  and `wall` the Unix time [s];
+* `{"event": "end", "status": "completed" | "failed" | "stopped", "time": …, "wall": …}`
+  closes a run that ended (no such line after a crash).
+
+A step is identified by its **key**: name, span of its `step` header (file name without
+folders, line, column), branch path and occurrence (0 the first time that name, span and
+branch began in the run, 1 the next, …). `sha256` is the hash of the program's text (the
+main file and every file it imports, in load order).
+
+Resuming re-runs the program; a step whose key the journal records as completed (or
+skipped, in an earlier resume) is **skipped**: its body does not run and the report
+marks it `skipped`. Code outside steps runs again. Bindings made inside a step are local
+to its block, so they cannot be read after it; what a step could still change outside
+itself is refused up front: a completed step is only skipped if its body (lexically)
+assigns no binding declared outside it, has no `return` and no `break`/`continue` of a
+loop outside it, and calls no proc that (transitively) assigns a global. The world the
+steps changed (robots, parts, the database) is assumed to be where the journal left it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Any
+
+from pl_lang import ast as A
+from pl_lang.loader import Unit
+from vm.hooks import Action, Hooks, StepEvent
+
+JOURNAL_VERSION = 1
+
+
+class JournalError(Exception):
+    """A journal that cannot be read or does not fit the program: `file`, `line` (0 if
+    none) and `message`; str is `file:line: message`."""
+
+    def __init__(self, file: str, line: int, message: str) -> None:
+        self.file, self.line, self.message = file, line, message
+        super().__init__(f"{file}:{line}: {message}" if line else f"{file}: {message}")
+
+
+@dataclass(frozen=True)
+class StepKey:
+    """The stable identity of one execution of a step (see the module docstring)."""
+
+    name: str
+    span: str
+    branch: str
+    occurrence: int
+
+
+def span_label(span: A.Span) -> str:
+    """`file:line:col` with the file name only (journals survive moving the program)."""
+    return f"{Path(span.file).name}:{span.line}:{span.column}"
+
+
+def program_hash(unit: Unit) -> str:
+    """SHA-256 (hex) of the text of every module of `unit`, in load order."""
+    h = hashlib.sha256()
+    for mod in unit.modules:
+        try:
+            data = Path(mod.file).read_bytes()
+        except OSError:  # a source given as text: hash its syntax tree
+            data = repr(mod).encode()
+        h.update(len(data).to_bytes(8, "little") + data)
+    return h.hexdigest()
+
+
+# -- which steps can be skipped -------------------------------------------------------
+def _calls(e: A.Expr) -> Iterator[str]:
+    if isinstance(e, A.Call):
+        yield e.func
+        for a in (*e.args, *(k.value for k in e.kwargs)):
+            yield from _calls(a)
+    elif isinstance(e, A.ListExpr):
+        for x in e.items:
+            yield from _calls(x)
+    elif isinstance(e, A.RecordExpr):
+        for _, x in e.fields:
+            yield from _calls(x)
+    elif isinstance(e, A.Unary):
+        yield from _calls(e.operand)
+    elif isinstance(e, A.Binary):
+        yield from _calls(e.left)
+        yield from _calls(e.right)
+    elif isinstance(e, A.Index):
+        yield from _calls(e.obj)
+        yield from _calls(e.index)
+    elif isinstance(e, A.Field):
+        yield from _calls(e.obj)
+
+
+def _exprs(s: A.Stmt) -> list[A.Expr]:
+    if isinstance(s, A.Let | A.Assign):
+        return [s.value]
+    if isinstance(s, A.ExprStmt):
+        return [s.expr]
+    if isinstance(s, A.If):
+        return [c for c, _ in s.branches]
+    if isinstance(s, A.While):
+        return [s.cond]
+    if isinstance(s, A.For):
+        return [s.iter]
+    if isinstance(s, A.Return):
+        return [] if s.value is None else [s.value]
+    if isinstance(s, A.Fail):
+        return [s.message]
+    if isinstance(s, A.Assert):
+        return [s.cond] if s.message is None else [s.cond, s.message]
+    if isinstance(s, A.Step):
+        return [s.name]
+    return []
+
+
+def _blocks(s: A.Stmt) -> list[tuple[A.Block, str | None, bool]]:
+    """Nested blocks of `s`: (block, name it binds, is a loop body)."""
+    if isinstance(s, A.If):
+        out: list[tuple[A.Block, str | None, bool]] = [(b, None, False) for _, b in s.branches]
+        return out + ([(s.orelse, None, False)] if s.orelse else [])
+    if isinstance(s, A.While):
+        return [(s.body, None, True)]
+    if isinstance(s, A.For):
+        return [(s.body, s.var, True)]
+    if isinstance(s, A.Try):
+        return [(s.body, None, False), (s.recover, s.err, False)]
+    if isinstance(s, A.Step):
+        return [(s.body, None, False)]
+    if isinstance(s, A.Parallel):
+        return [(br.body, None, False) for br in s.branches]
+    return []
+
+
+@dataclass
+class _Facts:
+    outer_assigns: list[str]
+    leaves: list[str]
+    calls: set[str]
+
+
+def _walk(b: A.Block, scopes: list[set[str]], loops: int, facts: _Facts,
+          steps: list[A.Step] | None = None) -> None:
+    scopes = [*scopes, set()]
+    for s in b.stmts:
+        for e in _exprs(s):
+            facts.calls.update(_calls(e))
+        if isinstance(s, A.Let):
+            scopes[-1].add(s.name)
+        elif isinstance(s, A.Assign) and not any(s.name in sc for sc in scopes):
+            facts.outer_assigns.append(s.name)
+        elif isinstance(s, A.Return):
+            facts.leaves.append("has a 'return'")
+        elif isinstance(s, A.Break | A.Continue) and loops == 0:
+            facts.leaves.append(f"has a '{'break' if isinstance(s, A.Break) else 'continue'}' of a loop outside it")
+        if isinstance(s, A.Step) and steps is not None:
+            steps.append(s)
+        for blk, binds, loop in _blocks(s):
+            _walk(blk, [*scopes, {binds}] if binds else scopes, loops + 1 if loop else loops, facts, steps)
+
+
+def unskippable_steps(unit: Unit) -> dict[str, str]:
+    """Span label of each step that must not be skipped → why (see the module docstring)."""
+    procs = {i.name: i for m in unit.modules for i in m.items if isinstance(i, A.ProcDef)}
+    steps: list[A.Step] = []
+    writes: dict[str, set[str]] = {}
+    callees: dict[str, set[str]] = {}
+    for name, p in procs.items():
+        f = _Facts([], [], set())
+        _walk(p.body, [{prm.name for prm in p.params}], 0, f, steps)
+        writes[name], callees[name] = set(f.outer_assigns), f.calls & procs.keys()
+    top = A.Block(tuple(s for m in unit.modules for i in m.items
+                        for s in (i.body.stmts if isinstance(i, A.Program) else (i,))
+                        if not isinstance(s, A.ProcDef | A.Import | A.Program)))
+    _walk(top, [], 0, _Facts([], [], set()), steps)
+    changed = True
+    while changed:  # globals written by a proc or anything it calls
+        changed = False
+        for name in procs:
+            new = set().union(writes[name], *(writes[c] for c in callees[name]))
+            if new != writes[name]:
+                writes[name], changed = new, True
+    out: dict[str, str] = {}
+    for st in steps:
+        f = _Facts([], [], set())
+        _walk(st.body, [], 0, f)
+        why = [f"assigns '{n}', declared outside it" for n in dict.fromkeys(f.outer_assigns)] + f.leaves
+        why += [f"calls '{c}', which assigns the global '{sorted(writes[c])[0]}'"
+                for c in sorted(f.calls & procs.keys()) if writes[c]]
+        if why:
+            out[span_label(st.span)] = why[0]
+    return out
+
+
+# -- reading --------------------------------------------------------------------------
+def read_journal(path: Path, digest: str) -> tuple[dict[StepKey, str], int]:
+    """The keys of steps `path` records as completed (or skipped) → the step name, and the
+    length [bytes] of its valid prefix (an unterminated last line is a crash's fragment).
+
+    Raises `JournalError` if the file is unreadable, malformed or from another program."""
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise JournalError(str(path), 0, f"cannot read journal: {e.strerror or e}") from None
+    done: dict[StepKey, str] = {}
+    valid = 0
+    lines = data.split(b"\n")
+    for no, raw in enumerate(lines[:-1], 1):  # the last piece is '' or an unterminated fragment
+        try:
+            obj = json.loads(raw)
+            if not isinstance(obj, dict):
+                raise ValueError("not an object")
+            event = obj["event"]
+            if no == 1 and event != "run":
+                raise ValueError("the first line must be a 'run' header")
+            if event == "run":
+                if obj.get("journal") != JOURNAL_VERSION:
+                    raise ValueError(f"journal version {obj.get('journal')!r}, expected {JOURNAL_VERSION}")
+                if obj["sha256"] != digest:
+                    raise JournalError(str(path), no, f"made from a different program (sha256 {str(obj['sha256'])[:12]}…, "
+                                       f"this program {digest[:12]}…); run without --resume")
+            elif event in ("completed", "skipped"):
+                done[StepKey(obj["step"], obj["span"], obj["branch"], obj["occurrence"])] = obj["step"]
+        except (ValueError, KeyError, TypeError) as e:
+            raise JournalError(str(path), no, f"not a plvm journal line: {e}") from None
+        valid += len(raw) + 1
+    if valid == 0:
+        raise JournalError(str(path), 0, "empty journal (no 'run' header)")
+    return done, valid
+
+
+# -- writing --------------------------------------------------------------------------
+class Journal(Hooks):
+    """Writes the journal of a run to `stream` and skips the steps in `completed`.
+
+    Use `Journal.create` / `Journal.resume`; give it to `Machine(hooks=...)` (with other
+    hooks through `HookChain`), and call `close` when the run ends."""
+
+    def __init__(self, stream: IO[str], completed: dict[StepKey, str] | None = None,
+                 clock: Callable[[], float] = time.time) -> None:
+        self.stream = stream
+        self.completed = completed or {}
+        self.clock = clock
+        self.skipped: list[StepKey] = []
+        self._keys: dict[int, StepKey] = {}
+        self._seen: dict[tuple[str, str, str], int] = {}
+
+    @classmethod
+    def create(cls, path: Path, unit: Unit, program: str) -> Journal:
+        """A new journal at `path` (replaced if it exists); raises `JournalError`."""
+        try:
+            stream = path.open("w", encoding="utf-8")
+        except OSError as e:
+            raise JournalError(str(path), 0, f"cannot write journal: {e.strerror or e}") from None
+        j = cls(stream)
+        j._write({"event": "run", "journal": JOURNAL_VERSION, "program": program,
+                  "sha256": program_hash(unit), "resume": False, "wall": j.clock()})
+        return j
+
+    @classmethod
+    def resume(cls, path: Path, unit: Unit, program: str) -> Journal:
+        """Continue the journal at `path`, skipping the steps it records as completed.
+
+        Raises `JournalError` if it belongs to another program or a completed step
+        cannot be skipped (`unskippable_steps`)."""
+        digest = program_hash(unit)
+        done, valid = read_journal(path, digest)
+        bad = unskippable_steps(unit)
+        for key in done:
+            if key.span in bad:
+                raise JournalError(str(path), 0, f"cannot resume: step '{key.name}' ({key.span}) is recorded as "
+                                   f"completed but {bad[key.span]}, so skipping it would change the program")
+        try:
+            stream = path.open("r+", encoding="utf-8")
+            stream.truncate(valid)
+            stream.seek(valid)
+        except OSError as e:
+            raise JournalError(str(path), 0, f"cannot write journal: {e.strerror or e}") from None
+        j = cls(stream, done)
+        j._write({"event": "run", "journal": JOURNAL_VERSION, "program": program, "sha256": digest,
+                  "resume": True, "wall": j.clock()})
+        return j
+
+    def _write(self, obj: dict[str, Any]) -> None:
+        self.stream.write(json.dumps(obj) + "\n")
+        self.stream.flush()
+
+    def skip_step(self, event: StepEvent) -> bool:
+        span = span_label(event.span) if event.span is not None else "?"
+        base = (event.name, span, event.branch)
+        n = self._seen.get(base, 0)
+        self._seen[base] = n + 1
+        key = StepKey(event.name, span, event.branch, n)
+        self._keys[event.seq] = key
+        if key in self.completed:
+            self.skipped.append(key)
+            return True
+        return False
+
+    def on_step(self, event: StepEvent) -> Action:
+        key = self._keys.get(event.seq)
+        if key is None:  # a Machine without skip_step calls (cannot happen with this VM)
+            key = StepKey(event.name, span_label(event.span) if event.span else "?", event.branch, -1)
+        self._write({"event": event.kind, "step": key.name, "span": key.span, "occurrence": key.occurrence,
+                     "branch": key.branch, "time": event.time, "wall": self.clock(), "error": event.error})
+        return Action.CONTINUE
+
+    def close(self, status: str, backend_time: float) -> None:
+        """Write the `end` line (`status`: completed, failed or stopped) and close."""
+        self._write({"event": "end", "status": status, "time": backend_time, "wall": self.clock()})
+        self.stream.close()
