@@ -233,8 +233,9 @@ class Machine(Scheduler):
                     pc = frame.pc  # past the step's end if a hook skipped it
                 elif op == 35:  # STEP_END
                     blk = frame.blocks.pop()
-                    if blk.step is not None:
-                        self._close_step(task, blk.step, "completed", None)
+                    if blk.step is not None and self._close_step(task, blk.step, "completed", None):
+                        frame.pc = pc
+                        return n + 1, _PAUSE
                 elif op == 36:  # TRY_BEGIN
                     frame.blocks.append(Block(TRY, arg, len(stack)))
                 elif op == 37:  # TRY_END

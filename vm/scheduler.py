@@ -294,12 +294,16 @@ class Scheduler:
             return _PAUSE
         return _SLICE_END
 
-    def _close_step(self, task: Task, rec: StepRecord, status: str, error: str | None) -> None:
+    def _close_step(self, task: Task, rec: StepRecord, status: str, error: str | None) -> bool:
+        """Close a step; true if a hook asked to pause (honoured only after a step that
+        completed normally, at its `STEP_END`)."""
         rec.status = status
         rec.error = error
         rec.end = self.backend.now()
         if self.hooks is not None:
-            self.hooks.on_step(StepEvent(status, rec.name, task.id, task.branch, rec.end, error, rec.seq, rec.span))
+            ev = StepEvent(status, rec.name, task.id, task.branch, rec.end, error, rec.seq, rec.span)
+            return self.hooks.on_step(ev) is Action.PAUSE
+        return False
 
     def _ability_call(self, task: Task, ability: Any, values: list[Any]) -> AbilityCall:
         """The call of `ability` with positional `values`, type-checked."""
