@@ -171,10 +171,17 @@ def _walk(b: A.Block, scopes: list[set[str]], loops: int, facts: _Facts,
             _walk(blk, [*scopes, {binds}] if binds else scopes, loops + 1 if loop else loops, facts, steps)
 
 
-def unskippable_steps(unit: Unit) -> dict[str, str]:
+def steps_of(unit: Unit) -> list[A.Step]:
+    """Every `step` statement of `unit` (procs first, then top-level code and the program)."""
+    steps: list[A.Step] = []
+    unskippable_steps(unit, steps)
+    return steps
+
+
+def unskippable_steps(unit: Unit, steps: list[A.Step] | None = None) -> dict[str, str]:
     """Span label of each step that must not be skipped → why (see the module docstring)."""
     procs = {i.name: i for m in unit.modules for i in m.items if isinstance(i, A.ProcDef)}
-    steps: list[A.Step] = []
+    steps = [] if steps is None else steps
     writes: dict[str, set[str]] = {}
     callees: dict[str, set[str]] = {}
     for name, p in procs.items():
