@@ -203,7 +203,7 @@ _TABLE: tuple[Ability, ...] = (
     _a("gripper_open", "robot_controller", "gripper: str, part: str", "none",
        "Open `gripper`, releasing `part` where it is.", 0.5),
     _a("screwdriver_pick", "robot_controller", "screwdriver: str, feeder: str, screw: str", "none",
-       "Pick `screw` from `feeder` onto the bit of `screwdriver`.", 0.5),
+       "Pick a screw of model `screw` (e.g. 'M5x20') from `feeder` onto the bit of `screwdriver`.", 0.5),
     _a("screwdriver_drive", "robot_controller", "screwdriver: str, fastener: str, torque: float", "none",
        "Drive the screw on `screwdriver` into `fastener` up to `torque` [N*m].", 1.0),
     # jig controller

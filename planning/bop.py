@@ -91,6 +91,8 @@ def _parameters(op: PlannedOp, match: CellMatch, fr: _Frames, design: Design, db
                         "from_part_poses": {p: pose_json(fr.assembled(src, p)) for p in op.parts},
                         "to_part_poses": {p: pose_json(fr.assembled(target, p)) for p in op.parts},
                         "from_tcp_pose": pose_json(fr.assembled(src, part.id) * grasp.assembly_grasp)}
+    elif op.kind == "go_home":
+        prm["joints"] = list(cell.robot(res["robot"]).home)
     elif op.kind == "pick_screw":
         f = next(x for x in design.fasteners if x.id == op.fastener)
         feeder = next(x for x in cell.screw_feeders if x.id == res["feeder"])

@@ -262,6 +262,12 @@ def match_tools(design: Design, sequence: AssemblySequence, db: ToolingDatabase,
             mover.slots["from_jig"] = holder[join.moving]
             mover.slots["target_jig"] = target
         finished = mover.id
+        if any(design.fasteners_of(j) for j in join.joints):
+            # the gripper robot parks before the screwdriver comes in: left where it released
+            # the part, it hovers over the holes (the twin showed it blocking every IK solution)
+            park = m.add_op("go_home", [], f"{'+'.join(join.parts)} (clear for fastening)", [mover.id], join, desc)
+            park.slots["gripper"] = mover.slots["gripper"]
+            finished = park.id
         prev_screw: list[str] = start
         for joint_id in join.joints:
             for f in design.fasteners_of(joint_id):

@@ -64,7 +64,7 @@ def expected_calls(op: Operation) -> list[tuple[str, dict[str, Any]]]:
     if op.kind == "pick_screw":
         at = _p(prm["feeder_pose"])
         off = at * Pose.translation(0, 0, -prm["approach_distance"])
-        act = ("screwdriver_pick", {"screwdriver": prm["screwdriver"], "feeder": prm["feeder"], "screw": op.fastener})
+        act = ("screwdriver_pick", {"screwdriver": prm["screwdriver"], "feeder": prm["feeder"], "screw": prm["screw_model"]})
         return [*_moves(robot, ("plan_trajectory", off), ("plan_linear", at)), act, *_moves(robot, ("plan_linear", off))]
     if op.kind == "fasten":
         # the FCM convention: the hole pose's +z points into the hole, as the TCP's +z does
@@ -130,7 +130,7 @@ def test_golden_programs_run_every_step_with_the_promised_calls(name: str) -> No
 def test_two_robots_overlap_in_backend_time_on_a_parallel_level() -> None:
     result, _ = run_logged((GOLDEN / "paper_abdc.pl").read_text(encoding="utf-8"))
     steps = {s.name: s for s in result.steps}
-    a, b = steps["op4 pick A"], steps["op8 pick_screw s_ab1"]
+    a, b = steps["op4 pick A"], steps["op9 pick_screw s_ab1"]
     assert a.branch != b.branch
     assert a.start == b.start and a.end is not None and b.end is not None and a.end > b.start
 

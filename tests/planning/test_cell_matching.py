@@ -76,9 +76,9 @@ def test_two_gripper_ops_on_one_level_need_two_grippers() -> None:
     with pytest.raises(CellMatchError) as info:
         match_cell(plan, cell, F.tooling())
     assert info.value.reason == (
-        "op10 pick C (join F = A+B+C, base C): every gripper of model robotiq_2f85 in cell 'paper_cell' (1) "
+        "op11 pick C (join F = A+B+C, base C): every gripper of model robotiq_2f85 in cell 'paper_cell' (1) "
         "is in use on level 1 (gripper on ur_right: op4 pick A)")
-    assert info.value.op is not None and info.value.op.id == "op10"
+    assert info.value.op is not None and info.value.op.id == "op11"
     assert info.value.slot is not None and info.value.slot.models == ("robotiq_2f85",)
     match = match_cell(plan, F.cell(grippers=2, extra_jigs=(("asm_c", "jig_profile_l100_asm"),)), F.tooling())
     used = {match.assignment[o.slots["gripper"]].id for o in picks}
@@ -147,10 +147,15 @@ def test_bop_poses_in_the_cell_frame() -> None:
     assert Pose(**place_b["tcp_pose"]).is_close(tcp, 1e-9, 1e-9)
     pick_b = ops["op6"].parameters
     assert pick_b["part_pose"]["position"] == pytest.approx((cell.jig("jig_b").pose.position[0], 0.4, 0.81))
-    fasten = ops["op9"].parameters
+    # the gripper robot parks before the screwdriver comes in
+    park = ops["op8"]
+    assert park.kind == "go_home" and park.resources["robot"] == "ur_right" and park.depends_on == ["op7"]
+    assert park.parameters["joints"] == cell.robot("ur_right").home
+    fasten = ops["op10"].parameters
+    assert "op8" in ops["op10"].depends_on
     assert fasten["hole_pose"]["position"] == pytest.approx((frame * design.fasteners[0].pose).position)
     assert fasten["approach"] == pytest.approx([0.0, 0.0, -1.0]) and fasten["torque"] == 3.0
-    assert ops["op8"].parameters["feeder"] == "feeder_m5" and ops["op8"].parameters["holder"] == "vacuum"
+    assert ops["op9"].parameters["feeder"] == "feeder_m5" and ops["op9"].parameters["holder"] == "vacuum"
     assert [o.kind for o in bop.operations[-2:]] == ["go_home", "go_home"]
     kpis = estimate(bop, cell, db)
     assert kpis.tooling_cost == 300 + 200 + 250 + 800 + 4500 + 3000 + 1500
@@ -181,7 +186,8 @@ def test_transfer_moves_the_subassembly_between_assembly_frames() -> None:
     # the screws of the last join are driven in C's frame, after the transfer
     last = [o for o in bop.operations if o.kind == "fasten"][-1]
     assert last.parameters["hole_pose"]["position"] == pytest.approx((frame_c * design.fasteners[1].pose).position)
-    assert tr.id in last.depends_on
+    park = next(o for o in bop.operations if o.id in last.depends_on and o.kind == "go_home")
+    assert tr.id in park.depends_on
 
 
 def test_infeasible_sequence_is_reported_not_matched() -> None:

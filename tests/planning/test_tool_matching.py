@@ -24,26 +24,28 @@ def test_abdc_operations_in_order_with_models() -> None:
     plan = match_tools(F.design(), F.sequence("ABDC"), F.tooling(), F.recipes())
     assert _kinds(plan) == [
         "unload A", "unload B", "unload C",
-        "pick A", "place A", "pick B", "place B", "pick_screw s1", "fasten s1",
-        "pick C", "place C", "pick_screw s2", "fasten s2",
+        "pick A", "place A", "pick B", "place B", "go_home A+B (clear for fastening)", "pick_screw s1", "fasten s1",
+        "pick C", "place C", "go_home A+B+C (clear for fastening)", "pick_screw s2", "fasten s2",
     ]
     ops = {o.id: o for o in plan.operations}
     place_a = ops["op5"]
     asm = plan.slots[place_a.slots["target_jig"]]
     assert asm.jig_role == "assembly" and asm.models == ("jig_profile_l200", "assembly_jig_l200")
     # B and C are placed on the very jig A was placed on (D stays there)
-    assert ops["op7"].slots["target_jig"] == ops["op11"].slots["target_jig"] == place_a.slots["target_jig"]
+    assert ops["op7"].slots["target_jig"] == ops["op12"].slots["target_jig"] == place_a.slots["target_jig"]
     # pick and place of one part share one gripper slot; the pick uses the part's input jig
     assert ops["op6"].slots["gripper"] == ops["op7"].slots["gripper"]
     assert ops["op6"].slots["jig"] == ops["op2"].slots["jig"]
     assert plan.slots[ops["op2"].slots["jig"]].models == ("jig_connector", "jig_connector_asm")
     assert ops["op6"].grasps["robotiq_2f85"].source == "recipe"
     # one pick_screw and one fasten per fastener, sharing the screwdriver slot
-    assert ops["op8"].slots["screwdriver"] == ops["op9"].slots["screwdriver"]
-    assert plan.slots[ops["op8"].slots["feeder"]].models == ("feeder_m5",)
-    assert set(ops["op9"].depends_on) == {"op8", "op7"}
+    assert ops["op9"].slots["screwdriver"] == ops["op10"].slots["screwdriver"]
+    assert plan.slots[ops["op9"].slots["feeder"]].models == ("feeder_m5",)
+    # the gripper robot parks (op8, after placing B with the same gripper) before fastening
+    assert ops["op8"].depends_on == ["op7"] and ops["op8"].slots["gripper"] == ops["op7"].slots["gripper"]
+    assert set(ops["op10"].depends_on) == {"op9", "op8"}
     # the chain: pick B after A is placed, pick C after the last fastening of D
-    assert "op5" in ops["op6"].depends_on and "op9" in ops["op10"].depends_on
+    assert "op5" in ops["op6"].depends_on and "op10" in ops["op11"].depends_on
 
 
 def test_cabd_transfers_the_subassembly_onto_c() -> None:
@@ -75,7 +77,7 @@ def test_missing_screwdriver_names_fastener() -> None:
     d.fasteners[1].model = "M6x12"
     with pytest.raises(ToolMatchError) as info:
         match_tools(d, F.sequence("ABDC"), F.tooling(), F.recipes())
-    assert info.value.reason.startswith("op12 pick_screw s2 (join F = A+B+C, base D): no screwdriver model")
+    assert info.value.reason.startswith("op14 pick_screw s2 (join F = A+B+C, base D): no screwdriver model")
     assert "'M6x12'" in info.value.reason
 
 
@@ -126,7 +128,7 @@ def test_screwdriver_too_weak_for_the_torque() -> None:
     d.fasteners[0].torque = 9.0
     with pytest.raises(ToolMatchError) as info:
         match_tools(d, F.sequence("ABDC"), F.tooling(), F.recipes())
-    assert info.value.reason == ("op8 pick_screw s1 (join D = A+B, base A): no screwdriver model in the tooling db "
+    assert info.value.reason == ("op9 pick_screw s1 (join D = A+B, base A): no screwdriver model in the tooling db "
                                  "drives 'M5x10' at 9 N m (likratec_eh2_r1030a too weak)")
 
 

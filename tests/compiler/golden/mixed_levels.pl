@@ -62,16 +62,17 @@ operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, g
 }
 
 # ---- pick_screw.pl (stdlib) ----
-# pick_screw: take the screw of `fastener` from a feeder onto the screwdriver's bit.
+# pick_screw: take a screw of model `screw_model` (e.g. M5x20) from a feeder onto the
+# screwdriver's bit.
 #
 # `feeder_pose` is the TCP pose at the feeder's pick point [m], cell frame; the bit comes in
 # and leaves along the tool axis over `approach_distance` [m].
-#   robot, screwdriver, feeder: resource ids; fastener: the fastener id the screw is for.
-operation pick_screw(robot: str, screwdriver: str, feeder: str, fastener: str, feeder_pose: pose, approach_distance: number) {
+#   robot, screwdriver, feeder: resource ids.
+operation pick_screw(robot: str, screwdriver: str, feeder: str, screw_model: str, feeder_pose: pose, approach_distance: number) {
     let above = backed_off(feeder_pose, approach_distance)
     move_free(robot, above)
     move_linear(robot, feeder_pose)
-    screwdriver_pick(screwdriver, feeder, fastener)
+    screwdriver_pick(screwdriver, feeder, screw_model)
     move_linear(robot, above)
 }
 
@@ -123,7 +124,7 @@ program "mixed levels" {
         branch "arm_2" {
             # s1 (pick_screw, level 1): robot arm_2, screwdriver sd, feeder feed; after u1
             step "s1 pick_screw f1" {
-                pick_screw(robot: "arm_2", screwdriver: "sd", feeder: "feed", fastener: "f1", feeder_pose: pose(-0.4, 0.1, 0.5, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
+                pick_screw(robot: "arm_2", screwdriver: "sd", feeder: "feed", screw_model: "M5x20", feeder_pose: pose(-0.4, 0.1, 0.5, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
             }
         }
     }
