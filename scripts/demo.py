@@ -1,14 +1,21 @@
 """The paper's experiment, end to end, on examples/paper_profiles.
 
-Stages: check the input files; sequences of design v1 (8, all feasible); tool and cell
-matching (only ABDC passes) and the BOP; `plc` links the BOP into assembly.pl; `plvm` runs
-it. Artefacts go to `out/paper_profiles/` (or `--out DIR`). Each stage is a real command
-line call, as a user would type it; the script stops at the first stage that fails.
+As in the paper: design v1 gives 8 sequences, all geometrically feasible, of which only
+ABDC passes cell matching; its BOP is compiled into one PL program, which fails in the
+MuJoCo twin because the screwdriver robot cannot reach v1's screw holes; design v2 (the
+screws moved to other holes) then runs to completion.
+
+Stages, per design: check the input files; `aaplan sequences`; `aaplan plan` (tool and cell
+matching, the BOP); `plc` (the PL program); `plvm --backend null` (the recording backend);
+`plvm --backend sim` (the twin). Artefacts go to `out/paper_profiles/` (or `--out DIR`).
+Each stage is a real command line call, as a user would type it; the script stops at the
+first stage whose outcome differs from the paper's.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 import subprocess
 import sys
@@ -52,8 +59,25 @@ def main() -> int:
         run(f"compile the BOP of design {version}", [tool("plc"), str(bop), "-o", str(program)])
         run(f"run design {version} with the recording backend",
             [tool("plvm"), str(program), "--backend", "null", "--report", str(out / f"report_null_{version}.json")])
+        report = out / f"report_sim_{version}.json"
+        expected = 1 if version == "v1" else 0  # the paper: v1 fails at fastening, v2 assembles
+        run(f"run design {version} in the MuJoCo twin (expected: {'fails at fastening' if expected else 'completes'})",
+            [tool("plvm"), str(program), "--backend", "sim", "--report", str(report)], ok_codes=(expected,))
+        summarise(version, report)
     print(f"\ndemo: artefacts in {out}")
     return 0
+
+
+def summarise(version: str, report: Path) -> None:
+    """One paragraph of designer feedback from a run report."""
+    rep = json.loads(report.read_text(encoding="utf-8"))
+    done = sum(1 for s in rep["steps"] if s["status"] == "completed")
+    print(f"\ndesign {version}: {rep['status']}, {done} of {len(rep['steps'])} steps completed")
+    for step in rep["steps"]:
+        if step["status"] == "failed":
+            print(f"  failed step: {step['name']}\n  why: {step['error']}")
+    for pid, pose in sorted(rep.get("parts", {}).items()):
+        print(f"  part {pid} at {[round(c, 4) for c in pose['position']]} m")
 
 
 if __name__ == "__main__":
