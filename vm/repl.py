@@ -22,6 +22,7 @@ from pl_lang.errors import source_line
 from pl_lang.loader import Unit
 from pl_lang.types import value_repr
 from vm.backend import AbilityCall, Backend, Completion
+from vm.bytecode import Op
 from vm.debuginfo import EvalError, debug_build, evaluate
 from vm.hooks import Action, HookChain, Hooks, StepEvent
 from vm.journal import steps_of
@@ -101,6 +102,8 @@ class DebugHooks(Hooks):
     mode: str = "run"
     breakpoints: dict[int, tuple[str, Any]] = field(default_factory=dict)
     stop: Stop | None = None
+    ignore_line: Callable[[int], bool] = lambda task: False
+    """True for a task whose next instruction is not worth a stop (the final HALT)."""
 
     @property
     def wants_lines(self) -> bool:  # type: ignore[override]
@@ -120,6 +123,8 @@ class DebugHooks(Hooks):
         return Action.CONTINUE
 
     def on_line(self, task: int, span: A.Span) -> Action:
+        if self.ignore_line(task):
+            return Action.CONTINUE
         for n, (kind, value) in self.breakpoints.items():
             if kind == "line" and value[1] == span.line and value[0] in ("*", Path(span.file).name):
                 self.stop = Stop(task, f"breakpoint {n}: line {span.line}", span)
@@ -149,7 +154,7 @@ class Repl:
                  max_instructions: int = DEFAULT_MAX_INSTRUCTIONS, max_depth: int = DEFAULT_MAX_DEPTH) -> None:
         exe, self.info = debug_build(unit)
         self.log = CallLog(backend)
-        self.dbg = DebugHooks()
+        self.dbg = DebugHooks(ignore_line=self._at_halt)
         self.machine = Machine(exe, self.log, out=out, max_instructions=max_instructions, max_depth=max_depth,
                                hooks=self.dbg if hooks is None else HookChain(hooks, self.dbg))
         self.inp, self.out = inp, out
@@ -260,6 +265,13 @@ class Repl:
             self.say(f"deleted breakpoint {arg}")
         else:
             self.say(f"no breakpoint {arg}; 'break' lists them")
+
+    def _at_halt(self, task_id: int) -> bool:
+        t = self._task(task_id)
+        return t is not None and bool(t.frames) and t.frames[-1].instrs[t.frames[-1].pc][0] == Op.HALT
+
+    def _task(self, task_id: int) -> Task | None:
+        return next((t for t in _tasks(self.machine.root) if t.id == task_id), None)
 
     def _task_label(self, task_id: int) -> str:
         for t in _tasks(self.machine.root):

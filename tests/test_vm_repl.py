@@ -1,0 +1,197 @@
+"""`plvm --repl`: the debugger driven through stdin (a subprocess with a pipe, and
+in-process with text streams)."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from pl_lang.loader import load_source
+from vm.backend import NullBackend
+from vm.journal import Journal
+from vm.repl import Repl
+
+ROOT = Path(__file__).resolve().parents[1]
+
+DEMO = """\
+let speed = 0.5
+proc approach(robot: str, target: pose) {
+    let above = target * translate(z: -60 mm)
+    execute_trajectory(robot, [])
+}
+program "demo" {
+    step "op1 unload A" { spawn_part("A", "jig_a") }
+    parallel {
+        branch { step "op2 left" { approach("ur_left", pose(x: 0.1)) } }
+        branch "right" { step "op3 right" { approach("ur_right", pose(x: 0.2)) } }
+    }
+    print("assembled")
+}
+"""
+
+
+def plvm(tmp_path: Path, text: str, commands: str, *args: str) -> subprocess.CompletedProcess[str]:
+    prog = tmp_path / "demo.pl"
+    prog.write_text(text, encoding="utf-8")
+    return subprocess.run([sys.executable, "-m", "vm.cli", str(prog), "--repl", *args], input=commands,
+                          capture_output=True, text=True, cwd=ROOT, timeout=60)
+
+
+def session(text: str, commands: str, backend: NullBackend | None = None, journal: Journal | None = None,
+            file: str = "demo.pl") -> tuple[str, Repl]:
+    out = io.StringIO()
+    repl = Repl(load_source(text, file), backend or NullBackend(), hooks=journal, inp=io.StringIO(commands), out=out)
+    repl.result = repl.loop()
+    return out.getvalue(), repl
+
+
+def after(out: str, command: str, nth: int = 0) -> list[str]:
+    """The output lines of the `nth` (from 0) `command` (up to the next prompt)."""
+    chunk = out.split(f"(plvm) {command}\n")[nth + 1]
+    return chunk.split("(plvm) ", 1)[0].splitlines()
+
+
+def test_piped_session_in_a_subprocess(tmp_path: Path) -> None:
+    report = tmp_path / "report.json"
+    commands = "stpe\nstep\nbreak op3 right\nbreak 4\ncontinue\nwhere\nprint above\nprint target.x + speed\n" \
+               "calls\ndelete 2\ncontinue\nsteps\nstep\nquit\n"
+    r = plvm(tmp_path, DEMO, commands, "--report", str(report))
+    out = r.stdout
+    assert r.returncode == 1, r.stderr  # quit while paused: the run is stopped
+    assert r.stderr == ""
+    assert after(out, "stpe") == ["unknown command 'stpe'; did you mean 'step'? ('help' lists the commands)"]
+    assert after(out, "step")[0] == "paused: begin step 'op1 unload A' (main, t=0.000 s)"
+    assert after(out, "continue")[0] == "paused: breakpoint 2: line 4"
+    where = after(out, "where")
+    assert where[0] == "  main [joining]"
+    assert where[2] == "* branch 1 [ready] in step 'op2 left'" and where[4].endswith("demo.pl:4:24: in approach")
+    assert where[5] == "  branch 2 'right' [ready]"
+    assert after(out, "print above") == ["pose(0.1, 0, -0.06, 0, 0, 0)"]
+    assert after(out, "print target.x + speed") == ["0.6"]
+    assert after(out, "calls") == ['#1 [0.000 s .. 0.000 s] main: spawn_part(part="A", jig="jig_a")']
+    # breakpoint 1 (a step) still holds; the line breakpoint is gone
+    assert after(out, "continue", 1)[0] == "paused: breakpoint 1: begin step 'op3 right' " \
+                                                         "(branch 2, t=0.000 s)"
+    assert after(out, "steps") == [
+        "   1 completed  'op1 unload A' main [0.000 .. 0.000 s] demo.pl:7",
+        "   2 running    'op2 left' branch 1 [0.000 .. … s] demo.pl:9",
+        "   3 running    'op3 right' branch 2 [0.000 .. … s] demo.pl:10"]
+    assert after(out, "step", 1)[0] == "paused: completed step 'op2 left' (branch 1, t=1.000 s)"
+    assert out.rstrip().endswith("(plvm) quit")
+    data = json.loads(report.read_text())
+    assert data["status"] == "stopped"
+
+
+def test_quit_or_end_of_input_while_paused_stops_with_exit_1(tmp_path: Path) -> None:
+    journal, report = tmp_path / "j.jsonl", tmp_path / "r.json"
+    r = plvm(tmp_path, DEMO, "break op2 left\ncontinue\n", "--journal", str(journal), "--report", str(report))
+    assert r.returncode == 1
+    assert json.loads(report.read_text())["status"] == "stopped"
+    events = [json.loads(x) for x in journal.read_text().splitlines()]
+    assert events[-1]["event"] == "end" and events[-1]["status"] == "stopped"
+    assert ("completed", "op1 unload A") in [(e["event"], e.get("step")) for e in events]
+    # resume under the debugger: the completed step is skipped, and stepping stops there
+    r = plvm(tmp_path, DEMO, "step\ncontinue\n", "--resume", str(journal), "--report", str(report))
+    assert r.returncode == 0, r.stderr
+    assert after(r.stdout, "step")[0] == "paused: skipped step 'op1 unload A' (main, t=0.000 s)"
+    assert "assembled" in r.stdout
+    assert [s["status"] for s in json.loads(report.read_text())["steps"]] == ["skipped", "completed", "completed"]
+
+
+def test_a_run_to_the_end_keeps_the_program_exit_code(tmp_path: Path) -> None:
+    r = plvm(tmp_path, 'program "p" {\n    step "s" { fail "jig empty" }\n}\n', "continue\nstep\nwhere\n")
+    assert r.returncode == 1
+    lines = after(r.stdout, "continue")
+    assert lines[0] == "program failed: PL traceback (most recent call last):"
+    assert any(line.endswith("demo.pl:2:16: jig empty") for line in lines)
+    assert after(r.stdout, "step") == ["the program has failed"]
+    assert after(r.stdout, "where") == ["no live task (the program has ended)"]
+    assert "jig empty" in r.stderr  # plvm reports the failure as without the debugger
+
+
+def test_next_walks_source_lines_of_every_task() -> None:
+    text = 'var n = 0\nwhile n < 2 {\n    n += 1\n}\nprint(n)\n'
+    out, _ = session(text, "next\n" * 8)
+    lines = [line for line in out.splitlines() if line.startswith("  demo.pl:")]
+    assert [int(line.split(":")[1]) for line in lines] == [1, 2, 3, 2, 3, 2, 5]
+    assert "program completed" in out and out.count("paused: next line (main)") == 7
+
+
+def test_print_sees_the_paused_scope_and_is_read_only() -> None:
+    text = """\
+let g = 10
+proc f(a: int) -> int {
+    let x = a * 2
+    if true {
+        let x = "inner"
+        step "deep" { db_publish("t", x) }
+    }
+    return x
+}
+program "p" {
+    print(f(3))
+}
+"""
+    backend = NullBackend()
+    out, _ = session(text, "break deep\ncontinue\nprint x\nprint a + g\nprint [x, len(x)]\nprint db_get(\"t\")\n"
+                     "print\nprint 1 +\nprint 1) } program \"q\" { db_publish(\"t\", 2)\nprint missing\n"
+                     "print a / 0\ncontinue\n", backend)
+    assert after(out, "print x") == ['"inner"']
+    assert after(out, "print a + g") == ["13"]
+    assert after(out, "print [x, len(x)]") == ['["inner", 5]']
+    assert after(out, 'print db_get("t")') == [
+        "error: ability db_get failed: the debugger evaluates read-only: 'db_get' is an ability call"]
+    assert after(out, "print") == ["print EXPR: an expression is expected"]
+    assert after(out, "print 1 +")[0].startswith("error: syntax error")
+    assert after(out, 'print 1) } program "q" { db_publish("t", 2)')[0].startswith("error: ")
+    assert after(out, "print missing") == ["error: undefined name 'missing'"]
+    assert after(out, "print a / 0") == ["error: division by zero"]
+    assert [c.name for c in backend.calls] == ["db_publish"]  # only the program's own call
+    assert after(out, "continue", 1) == ["6", "program completed (t=0.000 s)"]
+
+
+def test_breakpoints_listing_file_line_and_delete() -> None:
+    out, repl = session(DEMO, "break\nbreak demo.pl:4\nbreak other.pl:4\nbreak \"op2 left\"\nbreak op2 lfet\nbreak\n"
+                        "delete 9\ndelete 2\ncontinue\ndelete\nbreak\ncontinue\n")
+    assert after(out, "break") == ["no breakpoints"]
+    assert after(out, "break op2 lfet") == [
+        "breakpoint 4: step 'op2 lfet'",
+        "  (no step literally named 'op2 lfet' in the source; did you mean 'op2 left'?)"]
+    assert after(out, "break", 1) == [
+        "1: line 4 (demo.pl)", "2: line 4 (other.pl)", "3: step 'op2 left'", "4: step 'op2 lfet'"]
+    assert after(out, "delete 9") == ["no breakpoint 9; 'break' lists them"]
+    assert after(out, "continue")[0] == "paused: breakpoint 3: begin step 'op2 left' " \
+                                                         "(branch 1, t=0.000 s)"
+    assert after(out, "break", 2) == ["no breakpoints"]
+    assert repl.result is not None and repl.result.status == "completed"
+
+
+def test_steps_and_calls_with_a_journal(tmp_path: Path) -> None:
+    unit = load_source(DEMO, str(tmp_path / "demo.pl"))
+    (tmp_path / "demo.pl").write_text(DEMO, encoding="utf-8")
+    path = tmp_path / "j.jsonl"
+    journal = Journal.create(path, unit, "demo.pl")
+    out, repl = session(DEMO, "calls\nsteps\nstep\nstep\nstep\ncalls 1\nhelp\n", journal=journal,
+                        file=str(tmp_path / "demo.pl"))
+    journal.close("stopped", 0.0)
+    assert after(out, "calls") == ["no ability call yet"]
+    assert after(out, "steps") == ["no step has begun"]
+    assert after(out, "calls 1") == ['#1 [0.000 s .. 0.000 s] main: spawn_part(part="A", jig="jig_a")']
+    assert [json.loads(x)["event"] for x in path.read_text().splitlines()] == [
+        "run", "begin", "completed", "begin", "end"]
+    helped = after(out, "help")
+    assert [h.split()[0] for h in helped] == ["step", "next", "continue", "break", "delete", "where", "print",
+                                              "steps", "calls", "help", "quit"]
+    assert repl.result is not None and repl.result.status == "paused"
+
+
+@pytest.mark.parametrize(("word", "hint"), [("contnue", "continue"), ("wehre", "where"), ("xyzzy", None)])
+def test_unknown_commands(word: str, hint: str | None) -> None:
+    out, _ = session(DEMO, f"{word}\n")
+    expect = f"unknown command '{word}'" + (f"; did you mean '{hint}'?" if hint else "")
+    assert after(out, word) == [expect + " ('help' lists the commands)"]
