@@ -1,0 +1,191 @@
+"""The `ur` backend: the VM's abilities on UR5e arms through ur_rtde, URScript, the Robotiq
+socket and tool I/O, with real concurrency.
+
+    plvm assembly.pl --backend ur --backend-option hosts=ur_left@192.168.1.10,ur_right@192.168.1.11 \\
+                     --backend-option bop=bop.json
+
+Each robot has its own worker thread, and planning and twin bookkeeping (everything that is
+not tied to one arm) have one more; `start(call)` queues the call on its worker and returns
+at once, each worker runs its calls in order and puts their `Completion`s on one queue, which
+`wait_next()` blocks on. Two branches moving two robots therefore move them at the same time.
+`cancel(call_id)` drops the call's completion and, for a running motion, stops the arm (a
+`stopj` program replaces the motion program). `now()` is wall-clock time since the backend
+started [s]. See `abilities.ur.controller` for what each ability does on the hardware and
+docs/ur.md for the options, the I/O mapping and what is not done yet.
+"""
+
+from __future__ import annotations
+
+import queue
+import threading
+import time
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from abilities.motion_planner import MotionPlanner, PlannerOptions
+from abilities.sim.context import load_context
+from abilities.sim.services import SimServices
+from abilities.ur.arm import Arm, ArmError, Cancelled
+from abilities.ur.config import UrOptions, UrSetupError, parse_options
+from abilities.ur.controller import HARDWARE, Controller
+from fcm.errors import FCMError
+from fcm.pose import Pose
+from vm.backend import AbilityCall, CallRecord, Completion
+
+_STOP = object()
+
+
+class _Worker:
+    """A thread running queued `(call, cancel event)` jobs in order."""
+
+    def __init__(self, name: str, run: Callable[[AbilityCall, threading.Event], None]) -> None:
+        self.jobs: queue.Queue[Any] = queue.Queue()
+        self._run = run
+        self.thread = threading.Thread(target=self._loop, name=f"ur-worker-{name}", daemon=True)
+        self.thread.start()
+
+    def _loop(self) -> None:
+        while True:
+            job = self.jobs.get()
+            if job is _STOP:
+                return
+            self._run(*job)
+
+
+class UrBackend:
+    """Abilities on the arms in `arms` (robot id -> `Arm`); `services`: the twin's shared
+    services (planning, jig, assembly, transform, database), or None. `calls` logs every
+    call (`vm.backend.CallRecord`, wall-clock times)."""
+
+    def __init__(self, arms: Mapping[str, Arm], options: UrOptions, services: SimServices | None = None) -> None:
+        self._t0 = time.monotonic()
+        self.arms = dict(arms)
+        self.options = options
+        self.controller = Controller(self.arms, options, services, self.now)
+        self.services = services
+        self.calls: list[CallRecord] = []
+        self._records: dict[int, CallRecord] = {}
+        self._done: queue.Queue[Completion] = queue.Queue()
+        self._cancel: dict[int, threading.Event] = {}
+        self._cancelled: set[int] = set()
+        self._running: set[int] = set()
+        self._lock = threading.Lock()
+        self._workers: dict[str, _Worker] = {r: _Worker(r, self._execute) for r in self.arms}
+        self._workers[""] = _Worker("services", self._execute)
+
+    # -- the backend protocol ------------------------------------------------------------
+    def start(self, call: AbilityCall) -> None:
+        rec = CallRecord(call.id, call.name, {k: v if not isinstance(v, list) or len(v) <= 8 else f"<list of {len(v)}>"
+                                              for k, v in call.args.items()}, call.task, call.branch, self.now())
+        cancel = threading.Event()
+        with self._lock:
+            self.calls.append(rec)
+            self._records[call.id] = rec
+            self._cancel[call.id] = cancel
+            self._running.add(call.id)
+        try:
+            robot = self.controller.robot_of(call.name, call.args) if call.name in HARDWARE else None
+            worker = self._workers[""] if robot is None else self._workers.get(robot)
+            if worker is None:
+                self.controller.arm(robot or "")
+                return
+            worker.jobs.put((call, cancel))
+        except Exception as e:  # a call that cannot be routed completes at once with its error
+            self._done.put(Completion(call.id, None, e))
+
+    def wait_next(self) -> Completion:
+        while True:
+            with self._lock:
+                if not self._running:
+                    raise RuntimeError("UrBackend.wait_next: no call is running")
+            completion = self._done.get()
+            with self._lock:
+                self._running.discard(completion.call_id)
+                self._cancel.pop(completion.call_id, None)
+                if completion.call_id in self._cancelled:
+                    continue
+                self._records[completion.call_id].end = self.now()
+            return completion
+
+    def cancel(self, call_id: int) -> None:
+        with self._lock:
+            self._cancelled.add(call_id)
+            event = self._cancel.get(call_id)
+            rec = self._records.get(call_id)
+            if rec is not None:
+                rec.cancelled, rec.end = True, self.now()
+        if event is not None:
+            event.set()
+
+    def now(self) -> float:
+        return time.monotonic() - self._t0
+
+    def part_poses(self) -> dict[str, Pose]:
+        """The twin's part poses [m] (empty without a cell)."""
+        if self.services is None:
+            return {}
+        with self.controller.lock:
+            return self.services.twin.part_poses(self.now())
+
+    def close(self) -> None:
+        """Stop the workers and disconnect from the arms."""
+        for w in self._workers.values():
+            w.jobs.put(_STOP)
+        for w in self._workers.values():
+            w.thread.join(timeout=5.0)
+        for arm in self.arms.values():
+            arm.close()
+
+    # -- a worker's job ------------------------------------------------------------------
+    def _execute(self, call: AbilityCall, cancel: threading.Event) -> None:
+        if cancel.is_set():
+            self._done.put(Completion(call.id, None, Cancelled()))
+            return
+        try:
+            handler = getattr(self.controller, call.name) if call.name in HARDWARE else None
+            value = handler(call.args, cancel) if handler else self.controller.delegate(call.name, call.args)
+            self._done.put(Completion(call.id, value))
+        except Exception as e:  # the ability's failure is the call's error, reported by the VM
+            self._done.put(Completion(call.id, None, e))
+
+
+def _services(options: Mapping[str, str]) -> SimServices | None:
+    """The twin's services when a cell is given (the sim backend's context options)."""
+    if not any(k in options for k in ("bop", "cell", "design")):
+        return None
+    from abilities.sim.context import SimSetupError
+
+    try:
+        ctx = load_context(options)
+    except FCMError as e:
+        raise SimSetupError(str(e)) from None
+    planner_options = PlannerOptions()
+    if "timeout" in options:
+        try:
+            planner_options = PlannerOptions(timeout=float(options["timeout"]))
+        except ValueError:
+            raise UrSetupError("timeout", f"expected a number of seconds, got {options['timeout']!r}") from None
+    return SimServices(ctx, MotionPlanner(ctx.cell, planner_options))
+
+
+def create_backend(options: Mapping[str, str]) -> UrBackend:
+    """The factory behind `plvm --backend ur` (options: `abilities.ur.config`, plus the sim
+    backend's `bop`/`cell`/`design`/`tooling`/`timeout` for planning and the twin). Bad
+    options raise `UrSetupError` (a ValueError); an arm that cannot be reached `ArmError`."""
+    opts = parse_options(options)
+    services = _services(options)
+    if services is not None:
+        robots = {r.id for r in services.ctx.cell.robots}
+        unknown = [r for r, _ in opts.hosts if r not in robots]
+        if unknown:
+            raise UrSetupError("hosts", f"robot(s) {', '.join(unknown)} are not in cell '{services.ctx.cell.name}'; "
+                                        f"its robots: {', '.join(sorted(robots))}")
+    arms: dict[str, Arm] = {}
+    try:
+        for robot, host in opts.hosts:
+            arms[robot] = Arm(robot, host, opts)
+    except ArmError:
+        for a in arms.values():
+            a.close()
+        raise
+    return UrBackend(arms, opts, services)

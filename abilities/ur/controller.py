@@ -1,0 +1,242 @@
+"""The robot-controller abilities on real arms, and the delegation of every other ability to
+the twin's shared services (`abilities.sim.services.SimServices`), kept in step with the
+arms: before each delegated call the twin's joints are set to the arms' actual joints.
+
+Hardware abilities and what they do on the arm:
+
+* `execute_trajectory(robot, trajectory)`: URScript servoj program (see `abilities.ur.urscript`);
+* `gripper_close` / `gripper_open`: Robotiq socket (activate, `SET POS/SPE/FOR`, `GTO 1`,
+  wait for OBJ); closing on nothing (OBJ 3) fails when `require_object`;
+* `screwdriver_pick`: `screw_pick_output` on (held while the bit holds the screw), wait
+  `screw_pick_time`; `screwdriver_drive`: `screw_drive_output` pulsed for `screw_drive_time`,
+  then `screw_pick_output` off (torque is the driver controller's program, not set here);
+* `get_robot_pose`: actual_TCP_pose (the controller's TCP must be the flange), in the cell
+  frame with the cell's robot base and tool TCP, else in the robot's Base frame;
+* `get_cell_state`: the twin's state with the arms' joints, or only the joints without a cell.
+
+With a cell the twin also checks and books each hardware action (a gripper closes on a part
+the twin places between its fingers; the part then moves with the arm in the twin).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from abilities.motion_planner import CellState, Trajectory
+from abilities.motion_planner.kinematics import JOINT_NAMES
+from abilities.motion_planner.trajectory import TrajectoryLimits, time_parametrize
+from abilities.sim.services import SimServices
+from abilities.ur.arm import Arm, ArmError
+from abilities.ur.config import UrOptions
+from abilities.ur.robotiq import OBJ_AT_POSITION
+from fcm.pose import Pose
+
+HARDWARE = ("execute_trajectory", "get_robot_pose", "gripper_close", "gripper_open", "screwdriver_pick",
+            "screwdriver_drive", "get_cell_state")
+
+
+class UrError(RuntimeError):
+    """An ability the ur backend refuses: `ability` and why."""
+
+    def __init__(self, ability: str, message: str) -> None:
+        super().__init__(message)
+        self.ability = ability
+
+
+def as_trajectory(robot: str, value: Any, services: SimServices | None) -> tuple[np.ndarray, np.ndarray]:
+    """`(times [s], positions N x 6 [rad])` of a trajectory value: a motion planner
+    `Trajectory`, a dict `{"times": [...], "positions": [[...]*6, ...]}`, or a list of joint
+    vectors (the planner's times when the sim services planned it, else time-parametrized
+    with ruckig at the UR5e limits)."""
+    if isinstance(value, Trajectory):
+        return np.asarray(value.times, float), value.array()
+    if isinstance(value, dict) and "positions" in value and "times" in value:
+        t, q = np.asarray(value["times"], float), np.asarray(value["positions"], float)
+        if q.ndim != 2 or q.shape[1] != 6 or t.shape != (q.shape[0],) or q.shape[0] == 0 or np.any(np.diff(t) < 0):
+            raise UrError("execute_trajectory", f"trajectory dict must have N increasing times [s] and N x 6 positions "
+                                                f"[rad], got times {list(t.shape)} and positions {list(q.shape)}")
+        return t, q
+    if services is not None:
+        traj = services._as_trajectory(robot, value)
+        return np.asarray(traj.times, float), traj.array()
+    try:
+        q = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        q = np.zeros((0,))
+    if q.ndim != 2 or q.shape[0] == 0 or q.shape[1] != 6:
+        raise UrError("execute_trajectory", f"trajectory must be a non-empty list of 6 joint values [rad], got shape {list(q.shape)}")
+    traj = time_parametrize(robot, JOINT_NAMES, q, TrajectoryLimits(), stop_at_waypoints=False)
+    return np.asarray(traj.times, float), traj.array()
+
+
+def base_pose(tcp: list[float]) -> Pose:
+    """A UR pose `[x, y, z, rx, ry, rz]` [m, rad] as an FCM `Pose`."""
+    return Pose.from_matrix(np.block([[Rotation.from_rotvec(tcp[3:]).as_matrix(), np.reshape(tcp[:3], (3, 1))],
+                                      [np.zeros((1, 3)), np.ones((1, 1))]]))
+
+
+class Controller:
+    """Handlers `(args, cancel) -> value` of the hardware abilities; `lock` guards the
+    twin (`services`), which every worker thread shares."""
+
+    def __init__(self, arms: Mapping[str, Arm], options: UrOptions, services: SimServices | None,
+                 clock: Callable[[], float]) -> None:
+        self.arms, self.options, self.services, self.clock = arms, options, services, clock
+        self.lock = threading.RLock()
+        self.tools = dict(options.tools)
+        if services is not None:
+            self.tools |= {r.tool: r.id for r in services.ctx.cell.robots if r.tool}
+
+    # -- routing -------------------------------------------------------------------------
+    def arm(self, robot: str) -> Arm:
+        if robot not in self.arms:
+            raise UrError("", f"no arm is configured for robot '{robot}'; configured: {', '.join(self.arms)} (hosts=...)")
+        return self.arms[robot]
+
+    def robot_of(self, name: str, args: Mapping[str, Any]) -> str | None:
+        """The robot a hardware call runs on (None: not tied to one arm)."""
+        if name in ("execute_trajectory", "get_robot_pose"):
+            return str(args["robot"])
+        for key in ("gripper", "screwdriver"):
+            if key in args and name.startswith(key):
+                tool = str(args[key])
+                if tool not in self.tools:
+                    raise UrError(name, f"{key} '{tool}' is mounted on no configured robot; known tools: "
+                                        f"{', '.join(self.tools) or 'none'} (give a cell, or tools=...)")
+                return self.tools[tool]
+        return None
+
+    def sync(self) -> None:
+        """The twin's joints := the arms' actual joints (caller holds `lock`)."""
+        if self.services is None:
+            return
+        twin = self.services.twin
+        for robot, arm in self.arms.items():
+            if robot in twin.rest:
+                twin.motion.pop(robot, None)
+                twin.rest[robot] = arm.joints()
+
+    def delegate(self, name: str, args: Mapping[str, Any]) -> Any:
+        """A non-hardware ability answered by the twin's services."""
+        if self.services is None or name not in self.services.handlers:
+            raise UrError(name, f"ability '{name}' is not provided by the ur backend "
+                                + ("without a cell: give --backend-option bop=FILE (or cell= and design=)"
+                                   if self.services is None else "(nor by the sim services)"))
+        with self.lock:
+            self.sync()
+            return self.services.handlers[name](args, self.clock())[0]
+
+    def _booked(self, name: str, args: Mapping[str, Any], act: Callable[[], None],
+                undo: Callable[[], None]) -> None:
+        """Check and book `name` in the twin, then `act` on the hardware; `undo` the
+        booking when the hardware fails."""
+        if self.services is None:
+            act()
+            return
+        with self.lock:
+            self.sync()
+            self.services.handlers[name](args, self.clock())
+        try:
+            act()
+        except BaseException:
+            with self.lock:
+                undo()
+            raise
+
+    # -- handlers ------------------------------------------------------------------------
+    def execute_trajectory(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
+        robot = str(args["robot"])
+        arm = self.arm(robot)
+        times, positions = as_trajectory(robot, args["trajectory"], self.services)
+        try:
+            arm.follow(times, positions, cancel)
+        finally:
+            with self.lock:
+                self.sync()
+
+    def get_robot_pose(self, args: Mapping[str, Any], cancel: threading.Event) -> Pose:
+        robot = str(args["robot"])
+        pose = base_pose(self.arm(robot).tcp_pose())
+        if self.services is None:
+            return pose
+        cell = self.services.ctx.cell
+        r = cell.robot(robot)
+        tcp = cell.tool(r.tool).tcp if r.tool else Pose()
+        return r.base * pose * tcp
+
+    def get_cell_state(self, args: Mapping[str, Any], cancel: threading.Event) -> Any:
+        if self.services is None:
+            return CellState(robots={r: a.joints().tolist() for r, a in self.arms.items()}).model_dump(mode="json")
+        return self.delegate("get_cell_state", args)
+
+    def _gripper(self, name: str, args: Mapping[str, Any], close: bool) -> None:
+        o, robot = self.options, self.robot_of(name, args) or ""
+        g = self.arm(robot).gripper
+
+        def act() -> None:
+            g.activate(o.gripper_timeout)
+            pos, obj = g.move(o.gripper_closed if close else o.gripper_open, o.gripper_speed, o.gripper_force,
+                              o.gripper_timeout)
+            if close and obj == OBJ_AT_POSITION and o.require_object:
+                raise UrError(name, f"gripper '{args['gripper']}' closed fully (position {pos}) without detecting "
+                                    f"part '{args['part']}'")
+            if not close and obj != OBJ_AT_POSITION:
+                raise UrError(name, f"gripper '{args['gripper']}' stopped at {pos} while opening (OBJ {obj})")
+
+        def undo() -> None:
+            if self.services is None:
+                return
+            twin, t = self.services.twin, self.clock()
+            if close:
+                twin.detach(str(args["part"]), t)
+            else:
+                twin.attach(str(args["part"]), robot, str(args["gripper"]), t)
+
+        self._booked(name, args, act, undo)
+
+    def gripper_close(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
+        self._gripper("gripper_close", args, True)
+
+    def gripper_open(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
+        self._gripper("gripper_open", args, False)
+
+    def screwdriver_pick(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
+        o, arm = self.options, self.arm(self.robot_of("screwdriver_pick", args) or "")
+
+        def act() -> None:
+            arm.set_output(o.screw_pick_output, True)
+            time.sleep(o.screw_pick_time)
+
+        def undo() -> None:
+            if self.services is not None:
+                self.services.twin.screw_on_bit.pop(str(args["screwdriver"]), None)
+
+        self._booked("screwdriver_pick", args, act, undo)
+
+    def screwdriver_drive(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
+        o, arm = self.options, self.arm(self.robot_of("screwdriver_drive", args) or "")
+        if float(args["torque"]) <= 0:
+            raise UrError("screwdriver_drive", f"torque must be > 0 N*m, got {args['torque']}")
+        screw = self.services.twin.screw_on_bit.get(str(args["screwdriver"])) if self.services else None
+
+        def act() -> None:
+            arm.set_output(o.screw_drive_output, True)
+            time.sleep(o.screw_drive_time)
+            arm.set_output(o.screw_drive_output, False)
+            arm.set_output(o.screw_pick_output, False)
+
+        def undo() -> None:
+            if self.services is not None and screw is not None:
+                self.services.twin.screw_on_bit[str(args["screwdriver"])] = screw
+                self.services.twin.screws.pop(str(args["fastener"]), None)
+
+        self._booked("screwdriver_drive", args, act, undo)
+
+
+__all__ = ["HARDWARE", "ArmError", "Controller", "UrError", "as_trajectory", "base_pose"]
