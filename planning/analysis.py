@@ -58,6 +58,8 @@ class SequenceAnalysis:
     queries: int = 0
     joins_checked: int = 0
     results: dict[tuple[int, int], JoinResult] = field(default_factory=dict)
+    feasibility_checked: bool = True
+    """False with feasibility off: every sequence then counts as feasible unchecked."""
 
     def sequence_set(self) -> SequenceSet:
         return SequenceSet(count=self.count, sequences=self.sequences)
@@ -108,4 +110,5 @@ def analyse_sequences(design: Design, options: SequenceOptions | None = None, li
         sequences.append(seq)
     queries = checker.queries if checker is not None else 0
     return SequenceAnalysis(design=design, graph=graph, and_or=and_or, count=total, feasible_count=feasible,
-                            sequences=sequences, queries=queries, joins_checked=len(results), results=results)
+                            sequences=sequences, queries=queries, joins_checked=len(results), results=results,
+                            feasibility_checked=checker is not None or len(design.parts) <= 1)

@@ -70,7 +70,8 @@ def and_or_svg(result: SequenceAnalysis) -> str:
         f'viewBox="0 0 {width:.0f} {height:.0f}" font-family="sans-serif">',
         '<rect width="100%" height="100%" fill="white"/>',
         f'<text x="{MARGIN / 2:.0f}" y="20" font-size="13">{escape(result.design.name)}: {result.count} sequences'
-        + ("" if result.feasible_count is None else f", {result.feasible_count} feasible") + "</text>",
+        + ("" if result.feasible_count is None or not result.feasibility_checked
+           else f", {result.feasible_count} feasible") + "</text>",
     ]
     checked = bool(result.results)
     stroke = 1.2 if len(g.and_edges()) <= 60 else 0.6

@@ -125,6 +125,7 @@ def _table(result: Any, elapsed: float) -> None:
     g = result.graph
     how = f"inferred from contacts (tolerance {g.graph['tolerance']:g} {result.design.units})" if g.graph.get("inferred") else "from joints"
     feasible = "not all checked" if result.feasible_count is None else str(result.feasible_count)
+    feasible = f"{feasible} feasible" if result.feasibility_checked else "feasibility not checked"
     console.print(f"{len(g.nodes)} parts, {len(g.edges)} liaisons {how}; {result.count} sequences, "
-                  f"{feasible} feasible; listed {len(result.sequences)}; {result.joins_checked} joins checked, "
+                  f"{feasible}; listed {len(result.sequences)}; {result.joins_checked} joins checked, "
                   f"{result.queries} collision queries; {elapsed:.2f} s")

@@ -68,6 +68,11 @@ def test_no_feasible_sequence_exits_1(tmp_path: Path, capsys: pytest.CaptureFixt
     data = json.loads(capsys.readouterr().out)
     assert data["count"] == 2 and not any(s["feasible"] for s in data["sequences"])
     assert main(["sequences", str(path), "--no-feasibility", "--json"]) == 0
+    capsys.readouterr()
+    # the table does not claim feasibility it did not check
+    assert main(["sequences", str(path), "--no-feasibility"]) == 0
+    out = capsys.readouterr().out
+    assert "feasibility not checked" in out and "2 feasible" not in out
 
 
 def test_disconnected_design_exits_2_naming_groups(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
