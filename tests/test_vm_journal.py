@@ -263,3 +263,16 @@ def test_journal_api_with_a_machine(tmp_path: Path) -> None:
     result = Machine(exe, backend, hooks=j2).run()
     j2.close(result.status, result.time)
     assert [k.name for k in j2.skipped] == ["s1", "s2", "s3", "s4"] and backend.calls == []
+
+
+def test_unwritable_journal_and_both_options_exit_2(tmp_path: Path, backends: list[Flaky],
+                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    prog = write(tmp_path, THREE)
+    assert run(prog, "--journal", str(tmp_path / "missing" / "j.jsonl")) == 2
+    err = capsys.readouterr().err
+    assert err == f"plvm: {tmp_path / 'missing' / 'j.jsonl'}: cannot write journal: No such file or directory\n"
+    with pytest.raises(SystemExit) as exc:
+        run(prog, "--journal", "a.jsonl", "--resume", "b.jsonl")
+    assert exc.value.code == 2
+    assert "argument --resume: not allowed with argument --journal" in capsys.readouterr().err
+    assert backends == []
