@@ -110,6 +110,7 @@ class UrBackend:
     def cancel(self, call_id: int) -> None:
         with self._lock:
             self._cancelled.add(call_id)
+            self._running.discard(call_id)
             event = self._cancel.get(call_id)
             rec = self._records.get(call_id)
             if rec is not None:

@@ -61,9 +61,9 @@ class EmulatedGripper:
             return stop, obj
         return self._from + travel * (1 if stop > self._from else -1), 0
 
-    def _start_move(self, now: float) -> None:
-        self._pos, _ = self._position(now)
-        self._from, self._moving_since = self._pos, now
+    def _start_move(self, now: float, current: float) -> None:
+        self._pos = self._from = current
+        self._moving_since = now
 
     def command(self, line: str) -> str:
         """The answer to one protocol line."""
@@ -81,6 +81,7 @@ class EmulatedGripper:
                 return f"{var} {self.reg[var]}"
             if len(words) >= 3 and words[0] == "SET" and len(words) % 2 == 1:
                 pairs = list(zip(words[1::2], words[2::2], strict=True))
+                current, _ = self._position(now)
                 try:
                     values = {k: int(v) for k, v in pairs}
                 except ValueError:
@@ -96,6 +97,6 @@ class EmulatedGripper:
                     else:
                         self.reg[k] = max(0, min(255, v))
                 if self.reg["GTO"] and ("GTO" in values or "POS" in values):
-                    self._start_move(now)
+                    self._start_move(now, current)
                 return "ack"
             return "?"

@@ -1,0 +1,68 @@
+"""Helpers of the ur tests: loopback UR controller emulators in subprocesses (ur_rtde's clients hold the GIL
+while they wait, so an emulator cannot share their process), one random loopback address
+per arm so that parallel test runs never collide on the fixed UR ports."""
+
+from __future__ import annotations
+
+import random
+import subprocess
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+START_TIMEOUT = 10.0
+"""[s] for an emulator to bind its ports."""
+
+
+@dataclass
+class EmulatorProcess:
+    robot: str
+    host: str
+    process: subprocess.Popen[str]
+
+    def stop(self) -> None:
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(5.0)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait(5.0)
+
+
+def spawn_emulator(robot: str, host: str, *extra: str) -> EmulatorProcess:
+    """Start `python -m abilities.ur.emulator` on `host` (see `ready`)."""
+    p = subprocess.Popen([sys.executable, "-m", "abilities.ur.emulator", "--host", host, "--robot", robot,
+                          "--rate", "125", *extra], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return EmulatorProcess(robot, host, p)
+
+
+def ready(emu: EmulatorProcess) -> None:
+    """Wait until `emu` has bound its ports; skip the test when it could not."""
+    p = emu.process
+    assert p.stdout is not None and p.stderr is not None
+    line = p.stdout.readline()  # printed once every port is bound (or empty when it exits)
+    if not line.startswith("ur emulator"):
+        emu.stop()
+        pytest.skip(f"the UR emulator could not start on {emu.host}: {p.stderr.read().strip() or 'no output'}")
+
+
+def random_hosts(n: int) -> list[str]:
+    """`n` distinct random addresses in 127.64.0.0/10 (loopback on Linux)."""
+    rng = random.Random()
+    hosts: set[str] = set()
+    while len(hosts) < n:
+        hosts.add(f"127.{rng.randint(64, 127)}.{rng.randint(0, 255)}.{rng.randint(2, 254)}")
+    return sorted(hosts)
+
+
+Arms = Callable[..., dict[str, EmulatorProcess]]
+"""`arms(*emulator_args)` -> robot id -> its emulator (the `arms` fixture)."""
+
+
+def hosts_option(emus: dict[str, EmulatorProcess]) -> str:
+    return ",".join(f"{r}@{e.host}" for r, e in emus.items())
