@@ -13,9 +13,10 @@ from pl_lang.loader import load_source
 from vm.backend import AbilityCall, NullBackend
 from vm.backends import BACKENDS
 from vm.cli import main as plvm_main
-from vm.journal import Journal, StepKey, read_journal, unskippable_steps
+from vm.journal import Journal, StepKey, read_journal
 from vm.machine import Machine
 from vm.run import build
+from vm.skippable import unskippable_steps
 
 THREE = """\
 program "resume" {

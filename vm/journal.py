@@ -23,8 +23,9 @@ marks it `skipped`. Code outside steps runs again. Bindings made inside a step a
 to its block, so they cannot be read after it; what a step could still change outside
 itself is refused up front: a completed step is only skipped if its body (lexically)
 assigns no binding declared outside it, has no `return` and no `break`/`continue` of a
-loop outside it, and calls no proc that (transitively) assigns a global. The world the
-steps changed (robots, parts, the database) is assumed to be where the journal left it.
+loop outside it, and calls no proc that (transitively) assigns a global (`vm.skippable`).
+The world the steps changed (robots, parts, the database) is assumed to be where the
+journal left it.
 """
 
 from __future__ import annotations
@@ -32,14 +33,14 @@ from __future__ import annotations
 import hashlib
 import json
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
-from pl_lang import ast as A
 from pl_lang.loader import Unit
 from vm.hooks import Action, Hooks, StepEvent
+from vm.skippable import span_label, unskippable_steps
 
 JOURNAL_VERSION = 1
 
@@ -63,11 +64,6 @@ class StepKey:
     occurrence: int
 
 
-def span_label(span: A.Span) -> str:
-    """`file:line:col` with the file name only (journals survive moving the program)."""
-    return f"{Path(span.file).name}:{span.line}:{span.column}"
-
-
 def program_hash(unit: Unit) -> str:
     """SHA-256 (hex) of the text of every module of `unit`, in load order."""
     h = hashlib.sha256()
@@ -78,137 +74,6 @@ def program_hash(unit: Unit) -> str:
             data = repr(mod).encode()
         h.update(len(data).to_bytes(8, "little") + data)
     return h.hexdigest()
-
-
-# -- which steps can be skipped -------------------------------------------------------
-def _calls(e: A.Expr) -> Iterator[str]:
-    if isinstance(e, A.Call):
-        yield e.func
-        for a in (*e.args, *(k.value for k in e.kwargs)):
-            yield from _calls(a)
-    elif isinstance(e, A.ListExpr):
-        for x in e.items:
-            yield from _calls(x)
-    elif isinstance(e, A.RecordExpr):
-        for _, x in e.fields:
-            yield from _calls(x)
-    elif isinstance(e, A.Unary):
-        yield from _calls(e.operand)
-    elif isinstance(e, A.Binary):
-        yield from _calls(e.left)
-        yield from _calls(e.right)
-    elif isinstance(e, A.Index):
-        yield from _calls(e.obj)
-        yield from _calls(e.index)
-    elif isinstance(e, A.Field):
-        yield from _calls(e.obj)
-
-
-def _exprs(s: A.Stmt) -> list[A.Expr]:
-    if isinstance(s, A.Let | A.Assign):
-        return [s.value]
-    if isinstance(s, A.ExprStmt):
-        return [s.expr]
-    if isinstance(s, A.If):
-        return [c for c, _ in s.branches]
-    if isinstance(s, A.While):
-        return [s.cond]
-    if isinstance(s, A.For):
-        return [s.iter]
-    if isinstance(s, A.Return):
-        return [] if s.value is None else [s.value]
-    if isinstance(s, A.Fail):
-        return [s.message]
-    if isinstance(s, A.Assert):
-        return [s.cond] if s.message is None else [s.cond, s.message]
-    if isinstance(s, A.Step):
-        return [s.name]
-    return []
-
-
-def _blocks(s: A.Stmt) -> list[tuple[A.Block, str | None, bool]]:
-    """Nested blocks of `s`: (block, name it binds, is a loop body)."""
-    if isinstance(s, A.If):
-        out: list[tuple[A.Block, str | None, bool]] = [(b, None, False) for _, b in s.branches]
-        return out + ([(s.orelse, None, False)] if s.orelse else [])
-    if isinstance(s, A.While):
-        return [(s.body, None, True)]
-    if isinstance(s, A.For):
-        return [(s.body, s.var, True)]
-    if isinstance(s, A.Try):
-        return [(s.body, None, False), (s.recover, s.err, False)]
-    if isinstance(s, A.Step):
-        return [(s.body, None, False)]
-    if isinstance(s, A.Parallel):
-        return [(br.body, None, False) for br in s.branches]
-    return []
-
-
-@dataclass
-class _Facts:
-    outer_assigns: list[str]
-    leaves: list[str]
-    calls: set[str]
-
-
-def _walk(b: A.Block, scopes: list[set[str]], loops: int, facts: _Facts,
-          steps: list[A.Step] | None = None) -> None:
-    scopes = [*scopes, set()]
-    for s in b.stmts:
-        for e in _exprs(s):
-            facts.calls.update(_calls(e))
-        if isinstance(s, A.Let):
-            scopes[-1].add(s.name)
-        elif isinstance(s, A.Assign) and not any(s.name in sc for sc in scopes):
-            facts.outer_assigns.append(s.name)
-        elif isinstance(s, A.Return):
-            facts.leaves.append("has a 'return'")
-        elif isinstance(s, A.Break | A.Continue) and loops == 0:
-            facts.leaves.append(f"has a '{'break' if isinstance(s, A.Break) else 'continue'}' of a loop outside it")
-        if isinstance(s, A.Step) and steps is not None:
-            steps.append(s)
-        for blk, binds, loop in _blocks(s):
-            _walk(blk, [*scopes, {binds}] if binds else scopes, loops + 1 if loop else loops, facts, steps)
-
-
-def steps_of(unit: Unit) -> list[A.Step]:
-    """Every `step` statement of `unit` (procs first, then top-level code and the program)."""
-    steps: list[A.Step] = []
-    unskippable_steps(unit, steps)
-    return steps
-
-
-def unskippable_steps(unit: Unit, steps: list[A.Step] | None = None) -> dict[str, str]:
-    """Span label of each step that must not be skipped → why (see the module docstring)."""
-    procs = {i.name: i for m in unit.modules for i in m.items if isinstance(i, A.ProcDef)}
-    steps = [] if steps is None else steps
-    writes: dict[str, set[str]] = {}
-    callees: dict[str, set[str]] = {}
-    for name, p in procs.items():
-        f = _Facts([], [], set())
-        _walk(p.body, [{prm.name for prm in p.params}], 0, f, steps)
-        writes[name], callees[name] = set(f.outer_assigns), f.calls & procs.keys()
-    top = A.Block(tuple(s for m in unit.modules for i in m.items
-                        for s in (i.body.stmts if isinstance(i, A.Program) else (i,))
-                        if not isinstance(s, A.ProcDef | A.Import | A.Program)))
-    _walk(top, [], 0, _Facts([], [], set()), steps)
-    changed = True
-    while changed:  # globals written by a proc or anything it calls
-        changed = False
-        for name in procs:
-            new = set().union(writes[name], *(writes[c] for c in callees[name]))
-            if new != writes[name]:
-                writes[name], changed = new, True
-    out: dict[str, str] = {}
-    for st in steps:
-        f = _Facts([], [], set())
-        _walk(st.body, [], 0, f)
-        why = [f"assigns '{n}', declared outside it" for n in dict.fromkeys(f.outer_assigns)] + f.leaves
-        why += [f"calls '{c}', which assigns the global '{sorted(writes[c])[0]}'"
-                for c in sorted(f.calls & procs.keys()) if writes[c]]
-        if why:
-            out[span_label(st.span)] = why[0]
-    return out
 
 
 # -- reading --------------------------------------------------------------------------
