@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -277,3 +279,38 @@ def test_unwritable_journal_and_both_options_exit_2(tmp_path: Path, backends: li
     assert exc.value.code == 2
     assert "argument --resume: not allowed with argument --journal" in capsys.readouterr().err
     assert backends == []
+
+
+CRASH = """\
+import os
+import sys
+
+from vm.backend import NullBackend
+from vm.backends import register_backend
+from vm.cli import main
+
+
+class Crashing(NullBackend):
+    def start(self, call):
+        if call.name == "db_get":
+            os._exit(70)  # the process dies in step 3: no end line, no cleanup
+        super().start(call)
+
+
+register_backend("crashing", lambda options: Crashing())
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_a_killed_process_leaves_a_journal_that_resumes(tmp_path: Path, backends: list[Flaky]) -> None:
+    prog = write(tmp_path, THREE)
+    script = write(tmp_path, CRASH, "crash.py")
+    journal = tmp_path / "j.jsonl"
+    r = subprocess.run([sys.executable, str(script), str(prog), "--backend", "crashing", "--journal", str(journal)],
+                       capture_output=True, text=True, cwd=Path(__file__).resolve().parents[1], timeout=60)
+    assert r.returncode == 70, r.stderr
+    events = lines(journal)
+    assert [(e["event"], e.get("step")) for e in events[1:]] == [
+        ("begin", "s1"), ("completed", "s1"), ("begin", "s2"), ("completed", "s2"), ("begin", "s3")]
+    assert run(prog, "--resume", str(journal), "--backend-option", "ok=ok") == 0
+    assert [c.name for c in backends[0].calls] == ["db_get"]

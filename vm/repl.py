@@ -83,11 +83,8 @@ class Repl:
         self.say(f"plvm debugger: {self.machine.exe.program_name or '<module>'}; paused before the first "
                  "instruction; 'help' lists the commands")
         while True:
-            if tty:
-                self.out.write(PROMPT)
-                self.out.flush()
-            line = self.inp.readline()
-            if not line:
+            line = self._read(tty)
+            if line is None:
                 break
             line = line.strip()
             if not tty:
@@ -107,6 +104,20 @@ class Repl:
             m = self.machine
             return RunResult("paused", tuple(m.steps), None, m.executed, m.backend.now())
         return self.result
+
+    def _read(self, tty: bool) -> str | None:
+        """The next command line, or None at the end of input (or Ctrl-C at a terminal)."""
+        if tty and self.inp is sys.stdin:
+            try:
+                return input(PROMPT)  # line editing where the readline module is loaded
+            except (EOFError, KeyboardInterrupt):
+                self.say("")
+                return None
+        if tty:
+            self.out.write(PROMPT)
+            self.out.flush()
+        line = self.inp.readline()
+        return line if line else None
 
     def _run(self, mode: str) -> None:
         if self.result is not None and self.result.status != "paused":
