@@ -4,7 +4,8 @@ RRTConnect with a naive per-link collision check, in the same run.
 Queries: for each robot, from home to a TCP pose above every jig it can reach (input jigs,
 the assembly jig), to the screw holes of the paper design on the assembly jig (ur_left, the
 screwdriver), and back home (joint goal); then random valid start/goal joint pairs. Every
-returned trajectory is re-checked densely (every 500 Hz sample) for collisions.
+returned trajectory is re-checked densely (every 500 Hz sample) for collisions, with
+python-fcl (`CollisionWorld.is_valid_fcl`), independently of the planner's coal check.
 
     python bench/planning.py [--pairs N] [--json]
 """
@@ -118,7 +119,8 @@ def run(cell: Cell, options: PlannerOptions, pairs: list[tuple[str, list[float],
         counts["ok"] += 1
         counts["checks"] += planner.last_world.checks if planner.last_world else 0
         dense = planner.world(state, rid)
-        if any(not dense.is_valid(np.asarray(q)) for q in traj.positions):
+        # independent of the planner's coal check: python-fcl on the same shapes
+        if any(not dense.is_valid_fcl(np.asarray(q)) for q in traj.positions):
             counts["dense_bad"] += 1
         return traj
 
@@ -159,7 +161,7 @@ def main(argv: list[str] | None = None) -> int:
         "metrics": {"ours": res_ours, "ompl_default_rrtconnect_naive_check": res_base,
                     "config": {"planner": ours.planner, "resolution_rad": ours.resolution, "range_rad": ours.range,
                                "try_direct": ours.try_direct, "simplify": ours.simplify,
-                               "timeout_s": ours.timeout, "collision": "python-fcl meshes (airo-models), broad phase"}},
+                               "timeout_s": ours.timeout, "collision": "coal via pinocchio (airo-models meshes), broad phase, one C++ call per state"}},
         "anchors": {"ompl_default_rrtconnect_naive_check_median_ms (measured)": res_base["median_ms"],
                     "moveit_ompl_ur5_ms (published)": "30-100", "curobo_median_ms (published, GPU)": 31,
                     "vamp_us (published, primitive geometry)": 35},

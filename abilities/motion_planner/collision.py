@@ -39,13 +39,25 @@ def to_transform(m: np.ndarray) -> fcl.Transform:
     return fcl.Transform(m[:3, :3], m[:3, 3])
 
 
+_BVH_MESHES: dict[int, tuple[fcl.BVHModel, trimesh.Trimesh]] = {}
+
+
 def bvh(mesh: trimesh.Trimesh) -> fcl.BVHModel:
-    """An OBBRSS BVH of a triangle mesh [m]."""
+    """An OBBRSS BVH of a triangle mesh [m] (the mesh is kept: `bvh_mesh`)."""
     model = fcl.BVHModel()
     model.beginModel(len(mesh.vertices), len(mesh.faces))
     model.addSubModel(np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int32))
     model.endModel()
+    _BVH_MESHES[id(model)] = (model, mesh)
     return model
+
+
+def bvh_mesh(model: fcl.BVHModel) -> trimesh.Trimesh:
+    """The triangle mesh [m] a BVH made by `bvh` was built from."""
+    hit = _BVH_MESHES.get(id(model))
+    if hit is None or hit[0] is not model:
+        raise KeyError("this BVH was not built by abilities.motion_planner.collision.bvh")
+    return hit[1]
 
 
 @cache

@@ -19,6 +19,7 @@ import fcl
 import numpy as np
 import pinocchio as pin
 
+from abilities.motion_planner.coal_check import CoalChecker
 from abilities.motion_planner.collision import Shape, box_shape, mesh_bvh, to_transform, tool_shapes
 from abilities.motion_planner.kinematics import RobotKinematics
 from abilities.motion_planner.state import CellState
@@ -50,6 +51,7 @@ class _Moving:
     obj: fcl.CollisionObject
     joint: int
     local: np.ndarray  # placement in the joint frame
+    geometry: fcl.CollisionGeometry
 
 
 def _obj(shape: Shape, world: np.ndarray) -> fcl.CollisionObject:
@@ -69,6 +71,7 @@ class CollisionWorld:
         self.moving_robot = moving
         self.kin = kin[moving]
         self.static: list[tuple[str, fcl.CollisionObject]] = []
+        self._static_shapes: list[tuple[str, fcl.CollisionGeometry, np.ndarray]] = []
         self.allowed: set[frozenset[str]] = {_pair(*p) for p in state.allowed_contacts}
         t = cell.table
         self._add_static("table", box_shape(t.size, _tz(-t.size[2] / 2)), t.pose.matrix())
@@ -118,7 +121,7 @@ class CollisionWorld:
             for name, shape, joint, pre in bodies:
                 if rid == moving and joint > 0:
                     obj = fcl.CollisionObject(shape.geometry, fcl.Transform())
-                    self.moving.append(_Moving(name, obj, joint, pre @ shape.local))
+                    self.moving.append(_Moving(name, obj, joint, pre @ shape.local, shape.geometry))
                 else:
                     self._add_static(name, Shape(shape.geometry, pre @ shape.local), k.base_link @ placements[joint])
         # a pinocchio model whose root is the cell frame, with one frame per moving object
@@ -150,6 +153,10 @@ class CollisionWorld:
             later = [self.moving[j].obj for j in range(i + 1, len(self.moving)) if (i, j) in set(self.self_pairs)]
             if later:
                 self._self_checks.append((m.obj, self._manager(later)))
+        world_pairs = [(i, j) for i, m in enumerate(self.moving) for j, (n, _o) in enumerate(self.static)
+                       if _pair(m.name, n) not in self.allowed]
+        self.coal = CoalChecker(self._model, self._static_shapes,
+                                [(m.name, m.geometry, m.joint, m.local) for m in self.moving], world_pairs, self.self_pairs)
         self.checks = 0
 
     def _manager(self, objs: list[fcl.CollisionObject]) -> fcl.DynamicAABBTreeCollisionManager:
@@ -168,6 +175,7 @@ class CollisionWorld:
 
     def _add_static(self, name: str, shape: Shape, world: np.ndarray) -> None:
         self.static.append((name, _obj(shape, world)))
+        self._static_shapes.append((name, shape.geometry, world @ shape.local))
 
     # -- queries -------------------------------------------------------------------------
     def set_q(self, q: np.ndarray) -> None:
@@ -180,8 +188,15 @@ class CollisionWorld:
             m.obj.setTranslation(placement.translation)
 
     def is_valid(self, q: np.ndarray) -> bool:
-        """True when the moving robot at `q` [rad] touches nothing it may not (fcl broad
-        phase, narrow phase on overlapping bounding boxes, the first hit stops)."""
+        """True when the moving robot at `q` [rad] touches nothing it may not: one C++ call
+        (coal through pinocchio: FK, placements, every pair not allowed, the first hit stops)."""
+        self.checks += 1
+        return self.coal.valid(q)
+
+    def is_valid_fcl(self, q: np.ndarray) -> bool:
+        """The same answer as `is_valid` with python-fcl (broad phase, narrow phase on
+        overlapping bounding boxes, the first hit stops): an independent implementation, used
+        for the dense re-check of bench/planning.py."""
         self.checks += 1
         self.set_q(q)
         for mgr in self._moving_mgrs:

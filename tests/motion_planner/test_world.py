@@ -24,16 +24,30 @@ def test_home_is_free(planner: MotionPlanner, home: CellState) -> None:
     assert planner.check_state(home) == []
 
 
-def test_broad_phase_agrees_with_naive_check(planner: MotionPlanner, home: CellState) -> None:
-    world = planner.world(home, "ur_right")
+@pytest.mark.parametrize("with_parts", [False, True])
+def test_coal_and_fcl_broad_phase_agree_with_naive_check(planner: MotionPlanner, home: CellState, cube_mesh: str,
+                                                         with_parts: bool) -> None:
+    """The coal check (`is_valid`), python-fcl's broad phase (`is_valid_fcl`) and python-fcl's
+    all-pairs loop give the same answer, also with a held part and a part on the table."""
+    state = home
+    if with_parts:
+        flange = planner.kin["ur_right"].flange(home.robots["ur_right"])
+        held = PartState(id="held", mesh=cube_mesh, pose=Pose.from_matrix(flange) * Pose.translation(0, 0, 0.17),
+                         attached_to="gripper")
+        loose = PartState(id="loose", mesh=cube_mesh, pose=Pose.translation(0.3, -0.1, 0.79))
+        state = home.model_copy(update={"parts": [held, loose]})
+    world = planner.world(state, "ur_right")
     rng = np.random.default_rng(5)
-    answers = []
+    answers, hits = [], set()
     for q in rng.uniform(-math.pi, math.pi, (300, 6)):
-        fast, naive = world.is_valid(q), world.is_valid_naive(q)
-        assert fast == naive
-        assert fast == (world.colliding_pairs(q) == [])
+        fast, fcl_bp, naive = world.is_valid(q), world.is_valid_fcl(q), world.is_valid_naive(q)
+        pairs = world.colliding_pairs(q)
+        assert fast == fcl_bp == naive == (pairs == []), pairs
         answers.append(fast)
+        hits.update(n for p in pairs for n in p)
     assert 0 < sum(answers) < len(answers)  # both outcomes exercised
+    if with_parts:
+        assert "held" in hits  # the held part's placement is exercised
 
 
 def test_arm_into_table_names_the_table(planner: MotionPlanner, home: CellState) -> None:

@@ -1,0 +1,90 @@
+"""The validity check in one C++ call per state: the collision world mirrored into coal
+(the FCL fork shipped with pinocchio) as a pinocchio `GeometryModel`.
+
+`CollisionWorld` builds its objects with python-fcl; python-fcl runs every narrow-phase test
+of a broad-phase query through a Python callback, which dominated the planner's time. Here
+the same shapes (the same triangles, boxes, spheres and cylinders, placed identically) are
+coal objects: static ones on pinocchio's universe joint, moving ones on the arm's joints of a
+model rooted in the cell frame, and one collision pair per (moving, other) pair that is not
+an allowed contact. `pin.computeCollisions(model, data, broad_phase_manager, q, True)` then does
+forward kinematics, the placements, coal's broad phase (dynamic AABB tree) and the narrow
+phase of the listed pairs whose boxes overlap (the first hit stops) without returning to
+Python: ~19 us per valid state on the paper cell against ~40 us with python-fcl's broad phase. It gives the same answer as python-fcl's
+all-pairs test (tests/motion_planner/test_world.py, 300 random states).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import coal
+import fcl
+import numpy as np
+import pinocchio as pin
+
+from abilities.motion_planner.collision import bvh_mesh
+
+_COAL: dict[int, tuple[fcl.CollisionGeometry, coal.CollisionGeometry]] = {}
+
+
+def coal_geometry(g: fcl.CollisionGeometry) -> coal.CollisionGeometry:
+    """The coal twin of a python-fcl geometry (same dimensions [m], same triangles); cached
+    per geometry object (the fcl meshes are cached per file, so are these)."""
+    hit = _COAL.get(id(g))
+    if hit is not None and hit[0] is g:
+        return hit[1]
+    out: coal.CollisionGeometry
+    if isinstance(g, fcl.Box):
+        out = coal.Box(*(float(s) for s in g.side))
+    elif isinstance(g, fcl.Sphere):
+        out = coal.Sphere(float(g.radius))
+    elif isinstance(g, fcl.Cylinder):
+        out = coal.Cylinder(float(g.radius), float(g.lz))
+    elif isinstance(g, fcl.BVHModel):
+        mesh = bvh_mesh(g)
+        m = coal.BVHModelOBBRSS()
+        m.beginModel(len(mesh.faces), len(mesh.vertices))
+        m.addVertices(np.ascontiguousarray(mesh.vertices, dtype=float))
+        m.addTriangles(np.ascontiguousarray(mesh.faces, dtype=np.int64))
+        m.endModel()
+        out = m
+    else:
+        raise TypeError(f"no coal twin for the fcl geometry {type(g).__name__}")
+    _COAL[id(g)] = (g, out)
+    return out
+
+
+class CoalChecker:
+    """Static objects (name, geometry, 4x4 cell pose), moving objects (name, geometry,
+    pinocchio joint of `model`, 4x4 placement in that joint's frame) and the pairs to test
+    (indices: moving i against static j, moving i against moving j)."""
+
+    def __init__(self, model: pin.Model,
+                 static: Sequence[tuple[str, fcl.CollisionGeometry, np.ndarray]],
+                 moving: Sequence[tuple[str, fcl.CollisionGeometry, int, np.ndarray]],
+                 world_pairs: Sequence[tuple[int, int]], self_pairs: Sequence[tuple[int, int]]) -> None:
+        self.model = model
+        self.data = model.createData()
+        gm = pin.GeometryModel()
+        sid = [gm.addGeometryObject(pin.GeometryObject(f"static:{i}:{n}", 0, pin.SE3(m), coal_geometry(g)))
+               for i, (n, g, m) in enumerate(static)]
+        mid = [gm.addGeometryObject(pin.GeometryObject(f"moving:{i}:{n}", j, pin.SE3(m), coal_geometry(g)))
+               for i, (n, g, j, m) in enumerate(moving)]
+        # world pairs (table, jigs, parts, the other arm) first: most invalid states stop there
+        for a, b in world_pairs:
+            gm.addCollisionPair(pin.CollisionPair(mid[a], sid[b]))
+        for a, b in self_pairs:
+            gm.addCollisionPair(pin.CollisionPair(mid[a], mid[b]))
+        self.geom_model = gm
+        self.geom_data = gm.createData()
+        self.pairs = len(gm.collisionPairs)
+        self.manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(model, gm, self.geom_data)
+
+    def valid(self, q: np.ndarray) -> bool:
+        """True when no pair collides at `q` [rad]: broad phase (dynamic AABB tree), then
+        the narrow phase of the listed pairs whose boxes overlap; the first collision stops."""
+        return not pin.computeCollisions(self.model, self.data, self.manager, q, True)
+
+    def valid_all_pairs(self, q: np.ndarray) -> bool:
+        """`valid` without the broad phase: every listed pair's narrow phase."""
+        return not pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data, q, True)
