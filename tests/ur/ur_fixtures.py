@@ -5,6 +5,7 @@ per arm so that parallel test runs never collide on the fixed UR ports."""
 from __future__ import annotations
 
 import random
+import select
 import subprocess
 import sys
 from collections.abc import Callable
@@ -45,10 +46,12 @@ def ready(emu: EmulatorProcess) -> None:
     """Wait until `emu` has bound its ports; skip the test when it could not."""
     p = emu.process
     assert p.stdout is not None and p.stderr is not None
-    line = p.stdout.readline()  # printed once every port is bound (or empty when it exits)
+    readable, _, _ = select.select([p.stdout], [], [], START_TIMEOUT)
+    line = p.stdout.readline() if readable else ""  # printed once every port is bound (empty on exit)
     if not line.startswith("ur emulator"):
         emu.stop()
-        pytest.skip(f"the UR emulator could not start on {emu.host}: {p.stderr.read().strip() or 'no output'}")
+        pytest.skip(f"the UR emulator could not start on {emu.host} within {START_TIMEOUT} s: "
+                    f"{p.stderr.read().strip() or 'no output'}")
 
 
 def random_hosts(n: int) -> list[str]:

@@ -1,0 +1,233 @@
+"""The `ur` backend against two emulated arms: concurrent motion, cancel, the gripper, the
+screwdriver I/O, trajectory forms and bad options."""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Iterator
+from typing import Any
+
+import numpy as np
+import pytest
+from ur_fixtures import EmulatorProcess, hosts_option, random_hosts, ready, spawn_emulator
+
+from abilities.ur.arm import ArmError, ArmUnreachable
+from abilities.ur.backend import UrBackend, create_backend
+from abilities.ur.config import UrSetupError, parse_options
+from abilities.ur.controller import UrError
+from abilities.ur.robotiq import OBJ_AT_POSITION
+from abilities.ur.urscript import resample, trajectory_program
+from fcm.pose import Pose
+from vm.backend import AbilityCall, Completion
+
+TOOLS = "gripper@ur_right,screwdriver@ur_left"
+
+
+@pytest.fixture(scope="module")
+def emus() -> Iterator[dict[str, EmulatorProcess]]:
+    """One pair of emulated arms for the module (gripper objects at 150); tests start from
+    wherever the previous test left the arms."""
+    started: dict[str, EmulatorProcess] = {}
+    try:
+        for robot, host in zip(("ur_left", "ur_right"), random_hosts(2), strict=True):
+            started[robot] = spawn_emulator(robot, host, "--object-at", "150")
+        for e in started.values():
+            ready(e)
+        yield started
+    finally:
+        for e in started.values():
+            e.stop()
+
+
+@pytest.fixture(scope="module")
+def backend(emus: dict[str, EmulatorProcess]) -> Iterator[UrBackend]:
+    """One backend on both arms for the module (call ids are unique across its tests)."""
+    b = create_backend({"hosts": hosts_option(emus), "tools": TOOLS, "rtde_frequency": "125"})
+    try:
+        yield b
+    finally:
+        b.close()
+
+
+_ids = itertools.count(1)
+
+
+class Calls:
+    def __init__(self, backend: UrBackend) -> None:
+        self.b = backend
+
+    def start(self, name: str, **args: Any) -> int:
+        cid = next(_ids)
+        self.b.start(AbilityCall(cid, name, "robot_controller", args))
+        return cid
+
+    def __call__(self, name: str, **args: Any) -> Any:
+        cid = self.start(name, **args)
+        c = self.b.wait_next()
+        assert c.call_id == cid
+        if c.error is not None:
+            raise c.error
+        return c.value
+
+
+def ramp(q0: np.ndarray, delta: float, duration: float, n: int = 50) -> dict[str, list[Any]]:
+    """A trajectory dict moving every joint by `delta` [rad] in `duration` [s]."""
+    t = np.linspace(0.0, duration, n)
+    return {"times": t.tolist(), "positions": [(q0 + delta * (ti / duration)).tolist() for ti in t]}
+
+
+def test_two_arms_move_at_the_same_time(backend: UrBackend) -> None:
+    call = Calls(backend)
+    q0 = {r: a.joints() for r, a in backend.arms.items()}
+    ids = {r: call.start("execute_trajectory", robot=r, trajectory=ramp(q0[r], 0.2 if r == "ur_left" else -0.2, 1.2))
+           for r in q0}
+    time.sleep(0.6)
+    mid = {r: a.joints() for r, a in backend.arms.items()}
+    done = [backend.wait_next(), backend.wait_next()]
+    assert {c.call_id for c in done} == set(ids.values()) and all(c.error is None for c in done)
+    for r, sign in (("ur_left", 1), ("ur_right", -1)):
+        moved = sign * (mid[r] - q0[r])
+        assert np.all((moved > 0.03) & (moved < 0.17)), (r, moved)  # both arms were half-way at once
+    recs = {c.id: c for c in backend.calls}
+    a, b = recs[ids["ur_left"]], recs[ids["ur_right"]]
+    assert a.end is not None and b.end is not None
+    overlap = min(a.end, b.end) - max(a.start, b.start)
+    assert overlap > 1.0
+    state = call("get_cell_state")
+    np.testing.assert_allclose(state["robots"]["ur_left"], q0["ur_left"] + 0.2, atol=0.01)
+    np.testing.assert_allclose(state["robots"]["ur_right"], q0["ur_right"] - 0.2, atol=0.01)
+
+
+def test_cancel_stops_the_arm(backend: UrBackend) -> None:
+    call = Calls(backend)
+    q0 = backend.arms["ur_left"].joints()
+    cid = call.start("execute_trajectory", robot="ur_left", trajectory=ramp(q0, 0.5, 3.0))
+    time.sleep(0.5)
+    backend.cancel(cid)
+    with pytest.raises(RuntimeError, match="no call is running"):
+        backend.wait_next()
+    time.sleep(0.3)
+    q1 = backend.arms["ur_left"].joints()
+    time.sleep(0.3)
+    q2 = backend.arms["ur_left"].joints()
+    np.testing.assert_allclose(q1, q2, atol=1e-9)  # stopped
+    assert 0.02 < float(q1[0] - q0[0]) < 0.3  # part of the way
+    # the next call on that arm runs normally and the cancelled one is never returned
+    call("execute_trajectory", robot="ur_left", trajectory=ramp(q2, -0.05, 0.2, 5))
+    np.testing.assert_allclose(backend.arms["ur_left"].joints(), q2 - 0.05, atol=0.01)
+
+
+def test_gripper_close_and_open(backend: UrBackend) -> None:
+    call = Calls(backend)
+    call("gripper_close", gripper="gripper", part="A")
+    g = backend.arms["ur_right"].gripper
+    assert g.get("POS") == 150 and g.get("OBJ") == 2
+    call("gripper_open", gripper="gripper", part="A")
+    assert g.get("POS") == 0 and g.get("OBJ") == OBJ_AT_POSITION
+    with pytest.raises(UrError, match="mounted on no configured robot"):
+        call("gripper_close", gripper="gripper_x", part="A")
+
+
+def test_screwdriver_outputs(backend: UrBackend) -> None:
+    call = Calls(backend)
+    bits = backend.arms["ur_left"].receive.getActualDigitalOutputBits
+    call("screwdriver_pick", screwdriver="screwdriver", feeder="feeder_m5", screw="M5x20")
+    assert bits() & (1 << 16) and not bits() & (1 << 17)  # tool0 holds the screw
+    cid = call.start("screwdriver_drive", screwdriver="screwdriver", fastener="s1", torque=2.0)
+    time.sleep(0.5)
+    assert bits() & (1 << 17)  # tool1 runs the driver
+    c = backend.wait_next()
+    assert c.call_id == cid and c.error is None
+    assert not bits() & (3 << 16)
+    with pytest.raises(UrError, match="torque"):
+        call("screwdriver_drive", screwdriver="screwdriver", fastener="s1", torque=0.0)
+
+
+def test_trajectory_forms_and_refusals(backend: UrBackend) -> None:
+    call = Calls(backend)
+    q0 = backend.arms["ur_right"].joints()
+    call("execute_trajectory", robot="ur_right", trajectory=[q0.tolist(), (q0 + 0.1).tolist()])  # ruckig times
+    np.testing.assert_allclose(backend.arms["ur_right"].joints(), q0 + 0.1, atol=0.01)
+    with pytest.raises(ArmError, match=r"starts 0\.5000 rad from"):
+        call("execute_trajectory", robot="ur_right", trajectory=ramp(q0 + 0.6, 0.1, 0.5))
+    with pytest.raises(UrError, match="6 joint values"):
+        call("execute_trajectory", robot="ur_right", trajectory=[[0.0, 1.0]])
+    with pytest.raises(UrError, match="increasing times"):
+        call("execute_trajectory", robot="ur_right", trajectory={"times": [1.0, 0.0], "positions": [q0.tolist()] * 2})
+    with pytest.raises(UrError, match="no arm is configured for robot 'ur_middle'"):
+        call("execute_trajectory", robot="ur_middle", trajectory=[q0.tolist()])
+    with pytest.raises(UrError, match="not provided by the ur backend without a cell"):
+        call("plan_trajectory", state={}, robot="ur_right", target=Pose())
+    pose = call("get_robot_pose", robot="ur_right")
+    assert isinstance(pose, Pose) and np.linalg.norm(pose.position) > 0.2
+
+
+def test_completions_arrive_in_finishing_order(backend: UrBackend) -> None:
+    call = Calls(backend)
+    q = backend.arms["ur_left"].joints()
+    slow = call.start("execute_trajectory", robot="ur_left", trajectory=ramp(q, 0.05, 0.8, 10))
+    fast = call.start("get_cell_state")
+    first: Completion = backend.wait_next()
+    assert first.call_id == fast
+    assert backend.wait_next().call_id == slow
+
+
+def test_gripper_closing_on_nothing_fails() -> None:
+    emu = spawn_emulator("ur_right", random_hosts(1)[0])  # no object between the fingers
+    try:
+        ready(emu)
+        for require, error in (("true", "closed fully .* without detecting part 'A'"), ("false", None)):
+            b = create_backend({"hosts": f"ur_right@{emu.host}", "tools": "gripper@ur_right", "require_object": require})
+            try:
+                if error is None:
+                    Calls(b)("gripper_close", gripper="gripper", part="A")
+                    assert b.arms["ur_right"].gripper.get("POS") == 255
+                else:
+                    with pytest.raises(UrError, match=error):
+                        Calls(b)("gripper_close", gripper="gripper", part="A")
+            finally:
+                b.close()
+    finally:
+        emu.stop()
+
+
+def test_program_text_and_resampling() -> None:
+    t, q = resample(np.array([0.0, 0.1]), np.array([[0.0] * 6, [1.0] * 6]), 0.03)
+    np.testing.assert_allclose(t, [0.03, 0.06, 0.1])
+    np.testing.assert_allclose(q[:, 0], [0.3, 0.6, 1.0])
+    text = trajectory_program("m", np.array([0.0, 0.1]), np.array([[0.0] * 6, [1.0] * 6]), 7, servo_dt=0.03,
+                              lookahead=0.1, gain=300, register_started=18, register_done=19)
+    lines = text.splitlines()
+    assert lines[0] == "def m():" and lines[1] == "  write_output_integer_register(18, 7)"
+    assert lines[-1] == "end" and lines[-2] == "  write_output_integer_register(19, 7)"
+    assert sum(line.startswith("  servoj(") for line in lines) == 3 and ", 0.0400, 0.100, 300)" in lines[-4]
+
+
+@pytest.mark.parametrize(("options", "message"), [
+    ({}, "hosts: missing"),
+    ({"hosts": "ur_left@robot.local"}, "not an IP address"),
+    ({"hosts": "ur_left"}, "expected name@value"),
+    ({"hosts": "a@127.0.0.2,a@127.0.0.3"}, "appears twice"),
+    ({"hosts": "a@127.0.0.2", "servo_dt": "0.001"}, "servo_dt: expected a number >= 0.002"),
+    ({"hosts": "a@127.0.0.2", "gripper_force": "300"}, "expected 0..255"),
+    ({"hosts": "a@127.0.0.2", "require_object": "maybe"}, "expected true or false"),
+    ({"hosts": "a@127.0.0.2", "screw_drive_output": "tool7"}, "expected tool0, tool1"),
+    ({"hosts": "a@127.0.0.2", "speed": "1"}, "speed: unknown option"),
+])
+def test_bad_options(options: dict[str, str], message: str) -> None:
+    with pytest.raises(UrSetupError, match=message):
+        parse_options(options)
+
+
+def test_options_parse() -> None:
+    o = parse_options({"hosts": "a@127.0.0.2", "screw_pick_output": "standard3", "gripper_speed": "100",
+                       "require_object": "no", "motion_margin": "2.5"})
+    assert o.screw_pick_output.bit == 3 and o.gripper_speed == 100 and not o.require_object and o.motion_margin == 2.5
+
+
+def test_unreachable_arm_is_an_os_error() -> None:
+    host = random_hosts(1)[0]  # nothing listens there
+    with pytest.raises(ArmUnreachable, match=f"cannot connect to the controller at {host}") as e:
+        create_backend({"hosts": f"ur_left@{host}"})
+    assert isinstance(e.value, OSError)
