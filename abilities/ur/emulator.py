@@ -150,7 +150,7 @@ class Emulator:
     def _serve_script(self, sock: socket.socket) -> None:
         """Programs arrive as text: a `def`/`sec` block runs when its closing `end` (at
         column 0) arrives; other lines run one by one."""
-        buf, block = b"", []
+        buf, block = b"", list[str]()
         while True:
             chunk = sock.recv(65536)
             if not chunk:

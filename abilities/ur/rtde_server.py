@@ -80,7 +80,8 @@ class RTDEServer:
                 if n.startswith("input_"):
                     out.append(self.inputs.get(n, 0.0 if t == "DOUBLE" else False if t == "BOOL" else 0))
                 else:
-                    out.append({"INT32": ints, "DOUBLE": dbls, "BOOL": bits}[t].get(idx, 0))
+                    regs: dict[str, dict[int, Any]] = {"INT32": ints, "DOUBLE": dbls, "BOOL": bits}
+                    out.append(regs[t].get(idx, 0))
                 continue
             fmt = rp.FORMATS[t]
             zero: Any = 0.0 if fmt[-1] == "d" else False if fmt == "?" else 0

@@ -8,7 +8,8 @@ import struct
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from typing import Any
 
 import numpy as np
 import pytest
@@ -40,7 +41,7 @@ def emu() -> Iterator[Emulator]:
         e.close()
 
 
-def wait_for(cond, timeout: float = 5.0) -> bool:  # type: ignore[no-untyped-def]
+def wait_for(cond: Callable[[], Any], timeout: float = 5.0) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if cond():
@@ -139,7 +140,7 @@ def test_rtde_protocol_recipes_and_data(emu: Emulator) -> None:
         s.sendall(rp.packet(rp.START))
         assert rp.read_packet(s) == (rp.START, b"\x01")
         t0 = time.monotonic()
-        packages = []
+        packages: list[list[Any]] = []
         while len(packages) < 20:
             kind, payload = rp.read_packet(s)
             if kind == rp.DATA_PACKAGE:

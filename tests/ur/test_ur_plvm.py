@@ -1,0 +1,125 @@
+"""`plvm --backend ur`: the same PL program as on the MuJoCo twin, unchanged, on two emulated
+arms (planning and part bookkeeping by the twin's shared services), and bad input."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+from ur_fixtures import Arms, hosts_option, random_hosts
+
+import vm.backends
+from abilities.ur.backend import UrBackend, create_backend
+from vm.cli import main as plvm_main
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "paper_profiles"
+CONTEXT = [f"cell={EXAMPLE / 'cell.json'}", f"design={EXAMPLE / 'design_v2.json'}", f"tooling={EXAMPLE / 'tooling.json'}"]
+
+PROGRAM = """\
+proc move_to(robot: str, target: pose) {
+    execute_trajectory(robot, plan_trajectory(get_cell_state(), robot, target))
+}
+proc move_linear(robot: str, target: pose) {
+    execute_trajectory(robot, plan_linear(get_cell_state(), robot, target))
+}
+program "pick and place A on the right arm while the left arm picks a screw" {
+    step "unload A" { spawn_part("A", "jig_a") }
+    let grasp = pose(0, 0, 0.005, 180 deg, 0, 0)
+    parallel {
+        branch "right" {
+            step "pick A" {
+                let tcp = jig_part_pose("jig_a", "A") * grasp
+                move_to("ur_right", translate(z: 80 mm) * tcp)
+                move_linear("ur_right", tcp)
+                gripper_close("gripper", "A")
+                move_linear("ur_right", translate(z: 80 mm) * tcp)
+            }
+            step "place A" {
+                let tcp = part_assembly_pose("A") * grasp
+                move_to("ur_right", translate(z: 60 mm) * tcp)
+                move_linear("ur_right", tcp)
+                gripper_open("gripper", "A")
+                move_linear("ur_right", translate(z: 60 mm) * tcp)
+            }
+        }
+        branch "left" {
+            step "pick screw" {
+                let feeder = get_transform("feeder_m5", "world")
+                move_to("ur_left", feeder * translate(z: -30 mm))
+                move_linear("ur_left", feeder)
+                screwdriver_pick("screwdriver", "feeder_m5", "M5x20")
+                move_linear("ur_left", feeder * translate(z: -30 mm))
+            }
+        }
+    }
+    print("placed")
+}
+"""
+
+
+@pytest.fixture
+def created(monkeypatch: pytest.MonkeyPatch) -> Iterator[list[UrBackend]]:
+    """The ur backends plvm creates in this test (closed afterwards: plvm does not close them)."""
+    made: list[UrBackend] = []
+
+    def factory(options: Mapping[str, str]) -> UrBackend:
+        made.append(create_backend(options))
+        return made[-1]
+
+    monkeypatch.setitem(vm.backends.BACKENDS, "ur", factory)
+    try:
+        yield made
+    finally:
+        for b in made:
+            b.close()
+
+
+def run(tmp_path: Path, backend: str, *options: str) -> tuple[int, dict[str, Any]]:
+    prog = tmp_path / "pick_place.pl"
+    prog.write_text(PROGRAM, encoding="utf-8")
+    report = tmp_path / f"report_{backend}.json"
+    args = [str(prog), "--backend", backend, "--report", str(report)]
+    for o in options:
+        args += ["--backend-option", o]
+    rc = plvm_main(args)
+    return rc, json.loads(report.read_text(encoding="utf-8")) if report.exists() else {}
+
+
+def test_same_program_on_the_twin_and_on_two_arms(tmp_path: Path, arms: Arms, created: list[UrBackend],
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    rc_sim, sim = run(tmp_path, "sim", *CONTEXT)
+    assert rc_sim == 0 and capsys.readouterr().out == "placed\n"
+    emus = arms("--object-at", "150")
+    rc, ur = run(tmp_path, "ur", f"hosts={hosts_option(emus)}", "rtde_frequency=125", *CONTEXT)
+    assert capsys.readouterr().out == "placed\n"
+    assert rc == 0 and ur["status"] == "completed"
+    assert [(s["name"], s["status"]) for s in ur["steps"]] == [(s["name"], s["status"]) for s in sim["steps"]]
+    # the part ends where the twin puts it (both are where the program placed it)
+    np.testing.assert_allclose(ur["parts"]["A"]["position"], sim["parts"]["A"]["position"], atol=1e-3)
+    # the two branches ran at the same time in wall-clock time
+    steps = {s["name"]: s for s in ur["steps"]}
+    overlap = min(steps["pick A"]["end"], steps["pick screw"]["end"]) - max(steps["pick A"]["start"], steps["pick screw"]["start"])
+    assert overlap > 1.0
+    # and the twin (which planned every motion) has the arms' actual joints
+    (b,) = created
+    state = b.controller.services.twin if b.controller.services else None
+    assert state is not None
+    for robot, arm in b.arms.items():
+        np.testing.assert_allclose(state.rest[robot], arm.joints(), atol=1e-9)
+
+
+def test_bad_backend_input_exits_2(tmp_path: Path, created: list[UrBackend], capsys: pytest.CaptureFixture[str]) -> None:
+    rc, _ = run(tmp_path, "ur")
+    assert rc == 2 and "--backend-option hosts: missing" in capsys.readouterr().err
+    host = random_hosts(1)[0]
+    rc, _ = run(tmp_path, "ur", f"hosts=ur_left@{host}")
+    err = capsys.readouterr().err
+    assert rc == 2 and f"cannot connect to the controller at {host}" in err and "Traceback" not in err
+    rc, _ = run(tmp_path, "ur", "hosts=ur_up@127.0.0.2", *CONTEXT)
+    assert rc == 2 and "ur_up are not in cell" in capsys.readouterr().err
+    rc, _ = run(tmp_path, "ur", "hosts=ur_left@127.0.0.2", f"cell={tmp_path / 'missing.json'}", f"design={tmp_path / 'missing.json'}")
+    assert rc == 2 and "missing.json" in capsys.readouterr().err
