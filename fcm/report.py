@@ -13,7 +13,7 @@ from fcm.pose import Pose
 
 class StepReport(FCMModel):
     name: str
-    status: Literal["completed", "failed", "skipped", "cancelled"]
+    status: Literal["completed", "failed", "skipped", "cancelled", "not_run"]
     error: str | None = None
     started: float | None = Field(None, description="backend time [s]")
     ended: float | None = Field(None, description="backend time [s]")

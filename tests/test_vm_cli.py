@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import ClassVar
 
 import pytest
 
@@ -133,3 +134,34 @@ def test_plc_check_and_fmt(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     assert plc_main(["fmt", "--check", str(messy)]) == 1
     assert plc_main(["fmt", "--write", str(messy)]) == 0
     assert plc_main(["fmt", "--check", str(messy)]) == 0
+
+
+class _ClosingNull(NullBackend):
+    """A null backend that records when plvm closes it."""
+
+    closed: ClassVar[list[float]] = []
+
+    def close(self) -> None:
+        _ClosingNull.closed.append(self.now())
+
+
+def test_failed_run_lists_steps_never_reached_and_closes_the_backend(tmp_path: Path) -> None:
+    prog = write(tmp_path, """\
+program "p" {
+    step "s1" { spawn_part("A", "jig_a") }
+    step "s2" { fail "the second step fails" }
+    step "s3" { spawn_part("B", "jig_b") }
+}
+""")
+    _ClosingNull.closed.clear()
+    register_backend("test-closing", lambda options: _ClosingNull())
+    try:
+        report = tmp_path / "r.json"
+        assert plvm_main([str(prog), "--backend", "test-closing", "--report", str(report)]) == 1
+    finally:
+        BACKENDS.pop("test-closing")
+    rep = json.loads(report.read_text(encoding="utf-8"))
+    assert [(s["name"], s["status"]) for s in rep["steps"]] == [("s1", "completed"), ("s2", "failed"), ("s3", "not_run")]
+    assert "the second step fails" in rep["steps"][1]["error"]
+    assert len(_ClosingNull.closed) == 1
+    assert not list(tmp_path.glob(".*.tmp"))  # the report went through a temporary file

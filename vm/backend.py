@@ -70,6 +70,15 @@ class Backend(Protocol):
 
 
 @runtime_checkable
+class Closes(Protocol):
+    """Optional: backends that hold resources (connections, a renderer); `plvm` calls
+    `close()` once after the run, whatever its outcome, before writing the report."""
+
+    def close(self) -> None:
+        """Release what the backend holds; must not raise for an ordinary shutdown."""
+
+
+@runtime_checkable
 class ReportsParts(Protocol):
     """Optional: backends that know part poses, for `plvm --report`."""
 

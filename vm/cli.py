@@ -20,15 +20,17 @@ from pathlib import Path
 from typing import Any
 
 from fcm.pose import Pose
+from pl_lang import ast as A
 from pl_lang.errors import PLError
-from pl_lang.loader import load_file
+from pl_lang.loader import Unit, load_file
 from pl_lang.types import value_repr
-from vm.backend import Backend, ReportsParts
+from vm.backend import Backend, Closes, ReportsParts
 from vm.backends import UnknownBackend, available, get_factory
 from vm.bytecode import disassemble
 from vm.journal import Journal, JournalError
 from vm.machine import DEFAULT_MAX_DEPTH, DEFAULT_MAX_INSTRUCTIONS, Machine, RunResult
 from vm.run import build
+from vm.skippable import steps_of
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -65,9 +67,13 @@ def to_json(v: Any) -> Any:
     return str(v)
 
 
-def report(result: RunResult, backend: Backend) -> dict[str, Any]:
+def report(result: RunResult, backend: Backend, unit: Unit | None = None) -> dict[str, Any]:
     """The JSON report of a run: status, steps, parts, error, instructions, time, and the
-    ability calls if the backend logs them (the null backend does)."""
+    ability calls if the backend logs them (the null backend does).
+
+    With `unit`, every step of the program with a literal name that never began (the run
+    failed or stopped before it) is listed after the others with status `not_run`, so the
+    designer sees what a failure left undone."""
     parts: dict[str, Any] = {}
     if isinstance(backend, ReportsParts):
         for pid, pose in sorted(backend.part_poses().items()):
@@ -75,10 +81,18 @@ def report(result: RunResult, backend: Backend) -> dict[str, Any]:
     err = result.error
     calls = [{"name": c.name, "args": to_json(c.args), "branch": c.branch, "start": c.start, "end": c.end,
               "cancelled": c.cancelled} for c in getattr(backend, "calls", [])]
+    steps = [{"name": s.name, "status": s.status, "error": s.error, "branch": s.branch,
+              "start": s.start, "end": s.end} for s in result.steps]
+    if unit is not None:
+        seen = {s.name for s in result.steps}
+        for st in steps_of(unit):
+            if isinstance(st.name, A.Str) and st.name.value not in seen:
+                seen.add(st.name.value)
+                steps.append({"name": st.name.value, "status": "not_run", "error": None, "branch": None,
+                              "start": None, "end": None})
     return {
         "status": result.status,
-        "steps": [{"name": s.name, "status": s.status, "error": s.error, "branch": s.branch,
-                   "start": s.start, "end": s.end} for s in result.steps],
+        "steps": steps,
         "parts": parts,
         "error": None if err is None else {"message": err.message, "location": err.location(),
                                            "step": err.step, "branch": err.branch},
@@ -146,6 +160,11 @@ def main(argv: list[str] | None = None) -> int:
         result = dataclasses.replace(result, status="stopped")
     if journal is not None:
         journal.close(result.status, backend.now())
+    if isinstance(backend, Closes):
+        try:
+            backend.close()
+        except (OSError, ValueError, RuntimeError) as e:
+            print(f"plvm: backend '{args.backend}' did not close cleanly: {e}", file=sys.stderr)
     sys.stdout.flush()
     if args.calls:
         _log_calls(backend)
@@ -155,9 +174,13 @@ def main(argv: list[str] | None = None) -> int:
         if cause is not None and result.error.kind == "ability":
             print(f"caused by: {type(cause).__name__}: {cause}", file=sys.stderr)
     if args.report:
-        try:
-            Path(args.report).write_text(json.dumps(report(result, backend), indent=2) + "\n", encoding="utf-8")
+        out = Path(args.report)
+        tmp = out.with_name(f".{out.name}.tmp")
+        try:  # through a temporary file: never a half-written report
+            tmp.write_text(json.dumps(report(result, backend, unit), indent=2) + "\n", encoding="utf-8")
+            tmp.replace(out)
         except OSError as e:
+            tmp.unlink(missing_ok=True)
             print(f"plvm: cannot write report {args.report}: {e}", file=sys.stderr)
             return 2
     return 0 if result.status == "completed" else 1

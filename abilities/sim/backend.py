@@ -49,8 +49,9 @@ class SimBackend:
 
     def __init__(self, ctx: SimContext, planner: MotionPlanner | None = None, options: SimOptions | None = None,
                  registry: AbilityRegistry = REGISTRY, scene_options: SceneOptions | None = None,
-                 render_size: tuple[int, int] = (960, 720)) -> None:
+                 render_size: tuple[int, int] = (960, 720), snapshot: str | Path | None = None) -> None:
         self.ctx = ctx
+        self.snapshot = None if snapshot is None else Path(snapshot)
         self.registry = registry
         self.planner = planner or MotionPlanner(ctx.cell)
         self.services = SimServices(ctx, self.planner, options, registry)
@@ -110,6 +111,13 @@ class SimBackend:
     def now(self) -> float:
         return self._now
 
+    def close(self) -> None:
+        """End of the run: with `snapshot`, render the twin as the run left it to that PNG."""
+        if self.snapshot is not None:
+            from abilities.sim.render import render_png
+
+            render_png(self.scene, str(self.snapshot), *self.render_size)
+
     def part_poses(self) -> dict[str, Pose]:
         """Pose of every part in the cell now [m] (for `plvm --report`)."""
         return self.services.twin.part_poses(self._now)
@@ -150,7 +158,8 @@ class SimBackend:
 
 def create_backend(options: Mapping[str, str]) -> SimBackend:
     """The factory behind `plvm --backend sim` (see `abilities.sim.context` for the options
-    `bop`, `cell`, `design`, `tooling`; `timeout` [s] per planning query). Bad or missing
+    `bop`, `cell`, `design`, `tooling`; `timeout` [s] per planning query; `snapshot=PNG`, a
+    picture of the twin as the run left it, written when plvm closes the backend). Bad or missing
     files raise `SimSetupError` (a ValueError: plvm reports it and exits 2)."""
     try:
         ctx = load_context(options)
@@ -162,7 +171,7 @@ def create_backend(options: Mapping[str, str]) -> SimBackend:
             planner_options = PlannerOptions(timeout=float(options["timeout"]))
         except ValueError:
             raise SimSetupError(f"--backend-option timeout={options['timeout']!r}: expected a number of seconds") from None
-    return SimBackend(ctx, MotionPlanner(ctx.cell, planner_options))
+    return SimBackend(ctx, MotionPlanner(ctx.cell, planner_options), snapshot=options.get("snapshot"))
 
 
 def from_files(cell: str | Path, design: str | Path, bop: str | Path | None = None,

@@ -76,3 +76,14 @@ def test_moving_an_arm_changes_the_picture(scene: CellScene) -> None:
     changed = np.any(before != after, axis=2).mean()
     assert 0.005 < changed < 0.5
     np.testing.assert_array_equal(render(scene, 160, 120), before)
+
+
+def test_snapshot_option_renders_the_final_state_on_close(scene: CellScene, tmp_path: Path) -> None:
+    from abilities.sim.backend import create_backend
+
+    out = tmp_path / "final.png"
+    backend = create_backend({"cell": str(CELL), "design": str(DESIGN), "snapshot": str(out)})
+    assert not out.exists()  # nothing is rendered before the run ends
+    backend.close()
+    img = decode_png(out.read_bytes())
+    assert img.shape == (720, 960, 3) and len(np.unique(img.reshape(-1, 3), axis=0)) > 50
