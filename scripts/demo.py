@@ -62,7 +62,8 @@ def main() -> int:
         report = out / f"report_sim_{version}.json"
         expected = 1 if version == "v1" else 0  # the paper: v1 fails at fastening, v2 assembles
         run(f"run design {version} in the MuJoCo twin (expected: {'fails at fastening' if expected else 'completes'})",
-            [tool("plvm"), str(program), "--backend", "sim", "--report", str(report)], ok_codes=(expected,))
+            [tool("plvm"), str(program), "--backend", "sim", "--report", str(report),
+             "--backend-option", f"snapshot={out / f'final_{version}.png'}"], ok_codes=(expected,))
         summarise(version, report)
     print(f"\ndemo: artefacts in {out}")
     return 0
@@ -78,6 +79,9 @@ def summarise(version: str, report: Path) -> None:
             print(f"  failed step: {step['name']}\n  why: {step['error']}")
     for pid, pose in sorted(rep.get("parts", {}).items()):
         print(f"  part {pid} at {[round(c, 4) for c in pose['position']]} m")
+    picture = report.with_name(f"final_{version}.png")
+    if picture.exists():
+        print(f"  the twin at the end: {picture}")
 
 
 if __name__ == "__main__":
