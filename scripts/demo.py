@@ -77,6 +77,12 @@ def summarise(version: str, report: Path) -> None:
     for step in rep["steps"]:
         if step["status"] == "failed":
             print(f"  failed step: {step['name']}\n  why: {step['error']}")
+    k = rep.get("kpis") or {}
+    if rep["status"] == "completed" and k:
+        bop = json.loads(report.with_name(f"bop_{version}.json").read_text(encoding="utf-8"))["kpis"]
+        print(f"  KPIs measured in the twin (planning estimate): cycle {k['cycle_time']:.1f} s "
+              f"({bop['cycle_time']:.1f} s), energy {k['energy'] / 1000:.1f} kJ ({bop['energy'] / 1000:.1f} kJ), "
+              f"tooling {k.get('tooling_cost', bop['tooling_cost']):.0f} EUR")
     for pid, pose in sorted(rep.get("parts", {}).items()):
         print(f"  part {pid} at {[round(c, 4) for c in pose['position']]} m")
     picture = report.with_name(f"final_{version}.png")

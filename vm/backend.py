@@ -79,6 +79,14 @@ class Closes(Protocol):
 
 
 @runtime_checkable
+class ReportsKPIs(Protocol):
+    """Optional: backends that measure the process, for the report's `kpis`."""
+
+    def kpis(self) -> dict[str, Any]:
+        """Measured key performance indicators, e.g. `cycle_time` [s], `energy` [J]."""
+
+
+@runtime_checkable
 class ReportsParts(Protocol):
     """Optional: backends that know part poses, for `plvm --report`."""
 

@@ -24,7 +24,7 @@ from pl_lang import ast as A
 from pl_lang.errors import PLError
 from pl_lang.loader import Unit, load_file
 from pl_lang.types import value_repr
-from vm.backend import Backend, Closes, ReportsParts
+from vm.backend import Backend, Closes, ReportsKPIs, ReportsParts
 from vm.backends import UnknownBackend, available, get_factory
 from vm.bytecode import disassemble
 from vm.journal import Journal, JournalError
@@ -98,6 +98,7 @@ def report(result: RunResult, backend: Backend, unit: Unit | None = None) -> dic
                                            "step": err.step, "branch": err.branch},
         "instructions": result.instructions,
         "time": result.time,
+        "kpis": backend.kpis() if isinstance(backend, ReportsKPIs) else {},
         "calls": calls,
     }
 

@@ -118,6 +118,20 @@ class SimBackend:
 
             render_png(self.scene, str(self.snapshot), *self.render_size)
 
+    def kpis(self) -> dict[str, Any]:
+        """Measured in the twin: `cycle_time` (simulated time so far [s]), `moving_time`
+        per robot [s], `energy` [J] by the planning estimate's model (UR5e nominal power
+        times each robot's moving time, `planning.kpi.UR5E_POWER`), and the BOP's
+        `tooling_cost` [EUR] when the backend knows the BOP."""
+        from planning.kpi import UR5E_POWER
+
+        moving = dict(self.services.twin.moving_time)
+        out: dict[str, Any] = {"cycle_time": self._now, "moving_time": moving,
+                               "energy": UR5E_POWER * sum(moving.values())}
+        if self.ctx.bop is not None and self.ctx.bop.kpis.tooling_cost is not None:
+            out["tooling_cost"] = self.ctx.bop.kpis.tooling_cost
+        return out
+
     def part_poses(self) -> dict[str, Pose]:
         """Pose of every part in the cell now [m] (for `plvm --report`)."""
         return self.services.twin.part_poses(self._now)

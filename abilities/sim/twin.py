@@ -71,6 +71,8 @@ class TwinState:
         """screwdriver tool id -> screw model on its bit."""
         self.screws: dict[str, Pose] = {}
         """fastener id -> pose of its driven screw (the hole pose)."""
+        self.moving_time: dict[str, float] = {r.id: 0.0 for r in cell.robots}
+        """robot id -> time it has spent moving so far [s] (for the measured KPIs)."""
 
     # -- robots --------------------------------------------------------------------------
     def robot_id(self, robot: str) -> str:
@@ -98,12 +100,15 @@ class TwinState:
     def start_motion(self, robot: str, t: float, times: np.ndarray, positions: np.ndarray) -> float:
         """`robot` follows the samples from time `t`; returns the end time [s]."""
         self.motion[self.robot_id(robot)] = Motion(t, times, positions)
+        self.moving_time[robot] += float(times[-1])
         return self.motion[robot].end
 
     def stop(self, robot: str, t: float) -> None:
         """Stop `robot` where it is at `t` (a cancelled motion)."""
         self.rest[robot] = self.joints(robot, t)
-        self.motion.pop(robot, None)
+        m = self.motion.pop(robot, None)
+        if m is not None and t < m.end:  # the part of the motion that did not happen
+            self.moving_time[robot] -= m.end - t
 
     def flange(self, robot: str, t: float) -> Pose:
         return Pose.from_matrix(self.kin[robot].flange(self.joints(robot, t)))

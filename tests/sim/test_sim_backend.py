@@ -101,6 +101,11 @@ def test_two_robots_move_at_the_same_time(backend: SimBackend, call: Caller) -> 
     Caller(seq)("execute_trajectory", robot="ur_right", trajectory=long)
     assert t_long == pytest.approx(seq.now() - t_short)
     assert call("get_cell_state")["robots"]["ur_right"][0] == pytest.approx(-1.5)
+    # the measured KPIs: the cycle is the longer motion, each robot moved for its own
+    kpis = backend.kpis()
+    assert kpis["cycle_time"] == pytest.approx(t_long)
+    assert kpis["moving_time"] == pytest.approx({"ur_left": t_short, "ur_right": t_long})
+    assert kpis["energy"] == pytest.approx(200.0 * (t_short + t_long))
 
 
 def test_a_motion_into_the_other_robot_stops_at_the_contact(backend: SimBackend, call: Caller) -> None:
@@ -115,6 +120,8 @@ def test_a_motion_into_the_other_robot_stops_at_the_contact(backend: SimBackend,
     assert 0.0 < c.error.after < c.error.time
     q = call("get_cell_state")["robots"]["ur_right"][0]
     assert -1.5 < q < 0.0
+    # only the motion that happened counts as moving time
+    assert backend.kpis()["moving_time"]["ur_right"] == pytest.approx(c.error.after)
     assert backend.services.planner.check_state(backend.services.cell_state(backend.now())) == []
     # without the check the twin would run straight through
     unchecked = SimBackend(backend.ctx, options=SimOptions(check_motion=False))
