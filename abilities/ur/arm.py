@@ -12,6 +12,7 @@ import itertools
 import socket
 import threading
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -58,22 +59,42 @@ class Arm:
         variables = ["timestamp", "actual_q", "actual_qd", "actual_TCP_pose", "robot_mode", "safety_mode",
                      "runtime_state", "actual_digital_output_bits",
                      f"output_int_register_{options.register_started}", f"output_int_register_{options.register_done}"]
+        self.gripper = RobotiqGripper(host)
+        self._open: list[Callable[[], object]] = [self.gripper.close]
         try:
             self.dashboard = dashboard_client.DashboardClient(host)
             self.dashboard.connect()
+            self._open.append(self.dashboard.disconnect)
+            if not self.dashboard.isInRemoteControl():
+                raise ArmUnreachable(robot, f"the controller at {host} is not in remote control mode: switch it to "
+                                            "Remote Control on the teach pendant (it refuses programs otherwise)")
             if options.power_on:
-                self.dashboard.powerOn()
-                self.dashboard.brakeRelease()
+                self._power_on()
             self.receive = rtde_receive.RTDEReceiveInterface(host, options.rtde_frequency, variables)
+            self._open.append(self.receive.disconnect)
             self.io = rtde_io.RTDEIOInterface(host)
+            self._open.append(self.io.disconnect)
         except RuntimeError as e:
+            self.close()
+            if isinstance(e, ArmError):
+                raise
             raise ArmUnreachable(robot, f"cannot connect to the controller at {host}: {e}") from None
-        self.gripper = RobotiqGripper(host)
+
+    def _power_on(self, timeout: float = 30.0) -> None:
+        """Dashboard `power on`, wait for IDLE, `brake release`, wait for RUNNING (bounded)."""
+        for command, want in ((self.dashboard.powerOn, ("IDLE", "RUNNING")), (self.dashboard.brakeRelease, ("RUNNING",))):
+            command()
+            deadline = time.monotonic() + timeout
+            while not self.dashboard.robotmode().endswith(want):
+                if time.monotonic() > deadline:
+                    raise ArmError(self.robot, f"power on: {self.dashboard.robotmode()} after {timeout} s (want {want[0]})")
+                time.sleep(0.1)
 
     def close(self) -> None:
-        for f in (self.receive.disconnect, self.io.disconnect, self.dashboard.disconnect, self.gripper.close):
+        """Disconnect every interface that was opened (most recent first)."""
+        while self._open:
             try:
-                f()
+                self._open.pop()()
             except RuntimeError:
                 pass
 
@@ -116,10 +137,10 @@ class Arm:
                                        f"{np.round(self.joints(), 4).tolist()} (tolerance {o.start_tolerance} rad)")
         token = next(_tokens)
         self.send_script(trajectory_program(f"aa_move_{token}", times, positions, token, servo_dt=o.servo_dt,
-                                            lookahead=o.lookahead, gain=o.gain, register_started=o.register_started,
-                                            register_done=o.register_done))
+                                            lookahead=o.lookahead, gain=o.gain, settle=o.settle_time,
+                                            register_started=o.register_started, register_done=o.register_done))
         t0 = time.monotonic()
-        deadline = t0 + float(times[-1] - times[0]) + o.motion_margin
+        deadline = t0 + float(times[-1] - times[0]) + o.settle_time + o.motion_margin
         r = self.receive
         while r.getOutputIntRegister(o.register_started) != token:
             self._poll(cancel, t0 + o.start_timeout, "did not start the motion program (is it in remote control?)")

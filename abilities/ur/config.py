@@ -5,6 +5,7 @@
     rtde_frequency=500        RTDE output frequency asked for [Hz]
     servo_dt=0.008            URScript servoj period [s] the trajectory is resampled at
     lookahead=0.1 gain=300    servoj lookahead_time [s] and gain
+    settle_time=0.2           the last sample is held this long before stopj [s]
     start_tolerance=0.01      a trajectory must start this close to the arm's joints [rad]
     end_tolerance=0.01        the arm must end this close to the trajectory's last sample [rad]
     motion_margin=5           extra time allowed over a trajectory's duration [s]
@@ -72,6 +73,7 @@ class UrOptions:
     servo_dt: float = 0.008
     lookahead: float = 0.1
     gain: float = 300.0
+    settle_time: float = 0.2
     start_tolerance: float = 0.01
     end_tolerance: float = 0.01
     motion_margin: float = 5.0

@@ -25,8 +25,8 @@ SAFETY = {1: "NORMAL", 3: "PROTECTIVE_STOP"}
 class Dashboard:
     """Answers dashboard commands about `arm`; `commands` logs what was asked."""
 
-    def __init__(self, arm: EmulatedArm, robot: str) -> None:
-        self.arm, self.robot = arm, robot
+    def __init__(self, arm: EmulatedArm, robot: str, remote: bool = True) -> None:
+        self.arm, self.robot, self.remote = arm, robot, remote
         self.program = ""
         self.commands: list[str] = []
         self._lock = threading.Lock()
@@ -49,7 +49,7 @@ class Dashboard:
             "version": "5.11.1.108318",
             "get robot model": "UR5",
             "get serial number": "20000000000",
-            "is in remote control": "true",
+            "is in remote control": "true" if self.remote else "false",
             "isProgramSaved": f"true {program}",
             "get loaded program": f"Loaded program: {self.program}" if self.program else "No program loaded",
             "close popup": "closing popup",

@@ -47,7 +47,8 @@ class EmulatorOptions:
     """`host`: a loopback address; `robot`: the arm's name (in messages); `max_rate` [Hz]:
     RTDE output frequency cap; `ports`: service -> port (default `STANDARD_PORTS`);
     `powered`: start in RUNNING (else POWER_OFF: `power on` + `brake release` first);
-    `object_at`: where the gripper meets an object (0..255) or None."""
+    `object_at`: where the gripper meets an object (0..255) or None; `remote`: in remote
+    control (else the dashboard says `false` to `is in remote control`)."""
 
     host: str = "127.0.0.2"
     robot: str = "ur"
@@ -55,6 +56,7 @@ class EmulatorOptions:
     ports: Mapping[str, int] = field(default_factory=lambda: dict(STANDARD_PORTS))
     powered: bool = True
     object_at: int | None = None
+    remote: bool = True
 
 
 class _Server(socketserver.ThreadingTCPServer):
@@ -100,7 +102,7 @@ class Emulator:
         check_loopback(self.options.host)
         self.arm = EmulatedArm(robot_mode=7 if self.options.powered else 3)
         self.gripper = EmulatedGripper(object_at=self.options.object_at)
-        self.dashboard = Dashboard(self.arm, self.options.robot)
+        self.dashboard = Dashboard(self.arm, self.options.robot, remote=self.options.remote)
         self.rtde = RTDEServer(self.arm, self.options.max_rate)
         self.scripts: list[str] = []
         self._servers: list[_Server] = []
@@ -196,11 +198,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--robot", default="ur", help="the arm's name, for messages")
     ap.add_argument("--rate", type=float, default=500.0, help="RTDE output frequency cap [Hz]")
     ap.add_argument("--power-off", action="store_true", help="start powered off (dashboard power on + brake release)")
+    ap.add_argument("--local", action="store_true", help="not in remote control (the dashboard says so)")
     ap.add_argument("--object-at", type=int, default=None, help="gripper position (0..255) where an object stops the fingers")
     args = ap.parse_args(argv)
     try:
         emu = Emulator(EmulatorOptions(host=args.host, robot=args.robot, max_rate=args.rate, powered=not args.power_off,
-                                       object_at=args.object_at)).start()
+                                       object_at=args.object_at, remote=not args.local)).start()
     except EmulatorError as e:
         print(f"ur emulator: {e}", file=sys.stderr)
         return 2

@@ -2,7 +2,9 @@
 
 A trajectory becomes one program: write `token` to the "started" output int register, one
 `servoj` per sample of the trajectory resampled at `servo_dt` [s] (each with `t` = the time
-to the previous sample), `stopj`, then write `token` to the "done" register. The backend
+to the previous sample), one more `servoj` holding the last sample for `settle` [s] (servoj
+lags its target by about `lookahead_time`, so the arm converges before it stops), `stopj`,
+then write `token` to the "done" register. The backend
 watches both registers through RTDE to know the program started and reached its end.
 """
 
@@ -28,7 +30,7 @@ def _vec(q: np.ndarray) -> str:
 
 
 def trajectory_program(name: str, times: np.ndarray, positions: np.ndarray, token: int, *, servo_dt: float,
-                       lookahead: float, gain: float, register_started: int, register_done: int) -> str:
+                       lookahead: float, gain: float, settle: float, register_started: int, register_done: int) -> str:
     """The program following `positions` (N x 6 [rad]) at `times` [s]."""
     grid, q = resample(np.asarray(times, float), np.asarray(positions, float), servo_dt)
     lines = [f"def {name}():", f"  write_output_integer_register({register_started}, {token})"]
@@ -37,6 +39,8 @@ def trajectory_program(name: str, times: np.ndarray, positions: np.ndarray, toke
         step = max(float(t) - prev, 0.002)
         lines.append(f"  servoj({_vec(qk)}, 0, 0, {step:.4f}, {lookahead:.3f}, {gain:.0f})")
         prev = float(t)
+    if settle > 0:
+        lines.append(f"  servoj({_vec(q[-1])}, 0, 0, {max(settle, 0.002):.4f}, {lookahead:.3f}, {gain:.0f})")
     lines += ["  stopj(4.0)", f"  write_output_integer_register({register_done}, {token})", "end", ""]
     return "\n".join(lines)
 

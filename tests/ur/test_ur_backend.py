@@ -197,11 +197,13 @@ def test_program_text_and_resampling() -> None:
     np.testing.assert_allclose(t, [0.03, 0.06, 0.1])
     np.testing.assert_allclose(q[:, 0], [0.3, 0.6, 1.0])
     text = trajectory_program("m", np.array([0.0, 0.1]), np.array([[0.0] * 6, [1.0] * 6]), 7, servo_dt=0.03,
-                              lookahead=0.1, gain=300, register_started=18, register_done=19)
+                              lookahead=0.1, gain=300, settle=0.2, register_started=18, register_done=19)
     lines = text.splitlines()
     assert lines[0] == "def m():" and lines[1] == "  write_output_integer_register(18, 7)"
     assert lines[-1] == "end" and lines[-2] == "  write_output_integer_register(19, 7)"
-    assert sum(line.startswith("  servoj(") for line in lines) == 3 and ", 0.0400, 0.100, 300)" in lines[-4]
+    servos = [line for line in lines if line.startswith("  servoj(")]
+    assert len(servos) == 4 and ", 0.0400, 0.100, 300)" in servos[2]
+    assert servos[3] == "  servoj([1.000000, 1.000000, 1.000000, 1.000000, 1.000000, 1.000000], 0, 0, 0.2000, 0.100, 300)"
 
 
 @pytest.mark.parametrize(("options", "message"), [
@@ -231,3 +233,34 @@ def test_unreachable_arm_is_an_os_error() -> None:
     with pytest.raises(ArmUnreachable, match=f"cannot connect to the controller at {host}") as e:
         create_backend({"hosts": f"ur_left@{host}"})
     assert isinstance(e.value, OSError)
+
+
+def test_an_arm_in_local_control_is_refused() -> None:
+    emu = spawn_emulator("ur_left", random_hosts(1)[0], "--local")
+    try:
+        ready(emu)
+        with pytest.raises(ArmUnreachable, match="not in remote control mode"):
+            create_backend({"hosts": f"ur_left@{emu.host}"})
+    finally:
+        emu.stop()
+
+
+def test_a_powered_off_arm_is_refused_until_powered_on() -> None:
+    emu = spawn_emulator("ur_left", random_hosts(1)[0], "--power-off")
+    try:
+        ready(emu)
+        b = create_backend({"hosts": f"ur_left@{emu.host}"})
+        try:
+            q = b.arms["ur_left"].joints()
+            with pytest.raises(ArmError, match=r"not ready: robot_mode 3 .* Robotmode: POWER_OFF"):
+                Calls(b)("execute_trajectory", robot="ur_left", trajectory=ramp(q, 0.01, 0.1, 3))
+        finally:
+            b.close()
+        b = create_backend({"hosts": f"ur_left@{emu.host}", "power_on": "true"})
+        try:
+            assert b.arms["ur_left"].receive.getRobotMode() == 7
+            Calls(b)("execute_trajectory", robot="ur_left", trajectory=ramp(q, 0.01, 0.1, 3))
+        finally:
+            b.close()
+    finally:
+        emu.stop()
