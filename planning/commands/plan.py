@@ -124,8 +124,31 @@ def register(sub: Any) -> None:
     p.add_argument("--kpi", choices=sorted(KPI_FIELD), default="time", help="choose the passing sequence by this KPI")
     p.add_argument("--sequence", help="plan only this sequence (notation, e.g. ABDC)")
     p.add_argument("--limit", type=int, help="at most this many sequences")
+    p.add_argument("--all-bops", type=Path, metavar="DIR",
+                   help="also write the BOP of every passing sequence to DIR/bop_<notation>.json "
+                        "(to simulate each and choose by measured KPIs)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
+
+
+def bop_file_name(notation: str) -> str:
+    """`bop_ABDC.json`; a notation with spaces (multi-letter part ids) gets underscores."""
+    return "bop_" + "".join(c if c.isalnum() or c in "-+" else "_" for c in notation) + ".json"
+
+
+def write_all(outcomes: list[Outcome], folder: Path, made_for: Path) -> list[Path]:
+    """Write each passing outcome's BOP into `folder`; their design and cell references,
+    made relative to the folder of `made_for` (the `-o` file), are re-based onto `folder`."""
+    written = []
+    for o in outcomes:
+        if o.bop is None:
+            continue
+        update = {key: os.path.relpath((made_for.resolve().parent / getattr(o.bop, key)).resolve(), folder.resolve())
+                  for key in ("design", "cell")}
+        path = folder / bop_file_name(o.sequence.notation)
+        write_atomic(path, o.bop.model_copy(update=update).model_dump_json(indent=2) + "\n")
+        written.append(path)
+    return written
 
 
 def run(args: argparse.Namespace) -> int:
@@ -146,10 +169,12 @@ def run(args: argparse.Namespace) -> int:
     best = choose(outcomes, args.kpi)
     if best is not None and best.bop is not None:
         write_atomic(args.out, best.bop.model_dump_json(indent=2) + "\n")
+    all_bops = write_all(outcomes, args.all_bops, args.out) if args.all_bops is not None else []
     if args.json:
         print(json.dumps({"design": str(args.design), "cell": str(args.cell), "count": len(outcomes),
                           "kpi": args.kpi, "chosen": best.sequence.notation if best else None,
-                          "bop": str(args.out) if best else None, "sequences": [o.as_json() for o in outcomes]}))
+                          "bop": str(args.out) if best else None, "all_bops": [str(p) for p in all_bops],
+                          "sequences": [o.as_json() for o in outcomes]}))
     else:
         _print_table(outcomes, best, args)
     return 0 if best is not None else 1

@@ -140,3 +140,21 @@ def test_bad_inputs_are_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFi
     (tmp_path / "broken.json").write_text("{")
     _one_line_error(capsys, ["plan", str(DESIGN), "--cell", str(CELL), "--tooling", str(tmp_path / "broken.json")], "broken.json: line 1")
     assert not (tmp_path / "b.json").exists()
+
+
+def test_all_bops_writes_every_passing_sequence(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # the example cell with a second assembly jig, for the connector: three sequences pass
+    cell = EXAMPLE / "cell_connector_jig.json"
+    folder = tmp_path / "all"
+    code, result, _ = _plan(capsys, str(DESIGN), "--cell", str(cell), "--tooling", str(TOOLING),
+                            "-o", str(tmp_path / "best" / "bop.json"), "--all-bops", str(folder))
+    assert code == 0 and result is not None
+    passing = sorted(r["notation"] for r in result["sequences"] if r["cell_match"])
+    assert passing == ["ABDC", "BADC", "BCEA"]
+    assert sorted(Path(p).name for p in result["all_bops"]) == [f"bop_{n}.json" for n in passing]
+    for n in passing:
+        bop = load_bop(folder / f"bop_{n}.json")
+        assert bop.sequence == n
+        # the references are re-based onto the folder the BOP is in
+        assert (folder / bop.design).resolve() == DESIGN and (folder / bop.cell).resolve() == cell
+    assert not [p for p in folder.iterdir() if p.suffix != ".json"]  # no temp file left
