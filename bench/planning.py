@@ -152,7 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     cell = load_cell(CELL)
     ours = PlannerOptions(cache_size=0)
-    baseline = replace(ours, try_direct=False, naive_collision=True, range=0.0)
+    baseline = replace(ours, try_direct=False, naive_collision=True, range=0.0, rope_delta=1.0)
     pairs = random_pairs(MotionPlanner(cell, ours), CellState.at_home(cell), args.pairs, args.seed)
     res_ours = run(cell, ours, pairs)
     res_base = run(cell, baseline, pairs)
@@ -160,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
         "name": "planning",
         "metrics": {"ours": res_ours, "ompl_default_rrtconnect_naive_check": res_base,
                     "config": {"planner": ours.planner, "resolution_rad": ours.resolution, "range_rad": ours.range,
-                               "try_direct": ours.try_direct, "simplify": ours.simplify,
+                               "try_direct": ours.try_direct, "simplify": ours.simplify, "rope_delta": ours.rope_delta,
                                "timeout_s": ours.timeout, "collision": "coal via pinocchio (airo-models meshes), broad phase, one C++ call per state"}},
         "anchors": {"ompl_default_rrtconnect_naive_check_median_ms (measured)": res_base["median_ms"],
                     "moveit_ompl_ur5_ms (published)": "30-100", "curobo_median_ms (published, GPU)": 31,

@@ -79,11 +79,19 @@ class CoalChecker:
         self.geom_data = gm.createData()
         self.pairs = len(gm.collisionPairs)
         self.manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(model, gm, self.geom_data)
+        self._pool = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(model, gm, 1)
 
     def valid(self, q: np.ndarray) -> bool:
         """True when no pair collides at `q` [rad]: broad phase (dynamic AABB tree), then
         the narrow phase of the listed pairs whose boxes overlap; the first collision stops."""
         return not pin.computeCollisions(self.model, self.data, self.manager, q, True)
+
+    def first_invalid(self, states: np.ndarray) -> int | None:
+        """The index of the first row of `states` (N x 6) [rad] in collision, or None: the
+        same test as `valid` on every row, in row order, in one call (pinocchio's batch
+        collision with one thread, stopping at the first colliding row)."""
+        hits = pin.computeCollisionsInParallel(1, self._pool, np.asfortranarray(states.T), True, True)
+        return int(np.argmax(hits)) if hits.any() else None
 
     def valid_all_pairs(self, q: np.ndarray) -> bool:
         """`valid` without the broad phase: every listed pair's narrow phase."""

@@ -13,6 +13,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from ompl import base as ob
@@ -48,16 +49,51 @@ class JointPlanResult:
     """True when the straight segment was valid (no sampling needed)."""
 
 
-def segment_valid(valid: Callable[[np.ndarray], bool], a: np.ndarray, b: np.ndarray, resolution: float) -> bool:
-    """True when every state on the straight segment a-b, every `resolution` [rad], is valid
-    (the end states included)."""
+BatchValid = Callable[[np.ndarray], bool]
+"""True when every row of an (N, 6) array of joint vectors [rad] is valid, checked in row
+order, stopping at the first invalid one (`CollisionWorld.states_valid`)."""
+
+
+def segment_states(a: np.ndarray, b: np.ndarray, resolution: float, include_start: bool = True) -> np.ndarray:
+    """The states checked on the straight segment a-b: n + 1 states every <= `resolution`
+    [rad] (Euclidean joint distance), n = ceil(|b - a| / resolution), in coarse-to-fine
+    (bisection) order: the end, the start, the midpoint, the quarter points, ... so that a
+    collision is met early. Without `include_start`, the start (assumed valid) is left out."""
     n = max(1, math.ceil(float(np.linalg.norm(b - a)) / resolution))
-    # coarse-to-fine order finds a collision early
-    order = _bisection_order(n)
-    return all(valid(a + (b - a) * (k / n)) for k in order)
+    order = np.array([k for k in _bisection_order(n) if include_start or k != 0], dtype=float)
+    return a + np.outer(order / n, b - a)
 
 
-def _bisection_order(n: int) -> list[int]:
+def segment_valid(valid: Callable[[np.ndarray], bool], a: np.ndarray, b: np.ndarray, resolution: float,
+                  batch: BatchValid | None = None, include_start: bool = True) -> bool:
+    """True when every state on the straight segment a-b, every `resolution` [rad], is valid
+    (the end states included; the start only with `include_start`). With `batch`, the states
+    go to it in one call, else one by one to `valid`; the same states, the same order."""
+    states = segment_states(a, b, resolution, include_start)
+    if batch is not None:
+        return batch(states)
+    return all(valid(q) for q in states)
+
+
+class SegmentMotionValidator(ob.MotionValidator):
+    """OMPL motion validator checking exactly the states of OMPL's discrete validator at the
+    same resolution (every <= `resolution` [rad], the end state included, the start assumed
+    valid as OMPL's contract says) in one batched call per motion instead of one Python
+    callback per state. Used with RRTConnect, which only calls `checkMotion(s1, s2)`."""
+
+    def __init__(self, si: ob.SpaceInformation, batch: BatchValid, resolution: float) -> None:
+        super().__init__(si)
+        self._batch = batch
+        self._resolution = resolution
+
+    def checkMotion(self, s1: ob.State, s2: ob.State) -> bool:
+        a = np.array([s1[0], s1[1], s1[2], s1[3], s1[4], s1[5]])
+        b = np.array([s2[0], s2[1], s2[2], s2[3], s2[4], s2[5]])
+        return self._batch(segment_states(a, b, self._resolution, include_start=False))
+
+
+@lru_cache(maxsize=4096)
+def _bisection_order(n: int) -> tuple[int, ...]:
     out, seen = [n, 0], {0, n}
     step = n
     while step > 1:
@@ -68,26 +104,31 @@ def _bisection_order(n: int) -> list[int]:
                 out.append(k)
         step = half
     out.extend(k for k in range(n + 1) if k not in seen)
-    return out
+    return tuple(out)
 
 
 def plan_joint_path(valid: Callable[[np.ndarray], bool], start: np.ndarray, goals: list[np.ndarray],
                     limits: np.ndarray, planner: str, timeout: float, resolution: float,
                     try_direct: bool = True, simplify: bool = True,
-                    planner_range: float = 0.0, via: list[np.ndarray] | None = None) -> JointPlanResult:
+                    planner_range: float = 0.0, via: list[np.ndarray] | None = None,
+                    rope_delta: float = 1.0, batch: BatchValid | None = None) -> JointPlanResult:
     """A valid joint path from `start` to one of `goals` (closest first), or `path=None`.
     `planner_range` [rad]: the planner's maximum extension (0: OMPL's default, 20% of the
     space's extent). With `try_direct`, the straight segment to each goal is tried first, then
-    the two segments through each of `via` (e.g. the robot's home), before OMPL samples."""
+    the two segments through each of `via` (e.g. the robot's home), before OMPL samples.
+    `rope_delta`: the `delta` of OMPL's `ropeShortcutPath` (its step along the path; OMPL's
+    default 1.0; larger tries fewer, longer shortcuts). `batch`: the same check for many
+    states in one call; with it, segments and (for RRTConnect) OMPL's motions are checked
+    through it, the same states at the same resolution."""
     t0 = time.perf_counter()
     if try_direct:
         for g in goals:
-            if segment_valid(valid, start, g, resolution):
+            if segment_valid(valid, start, g, resolution, batch):
                 return JointPlanResult(np.vstack([start, g]), time.perf_counter() - t0, True)
         for v in via or []:
-            if valid(v) and segment_valid(valid, start, v, resolution):
+            if valid(v) and segment_valid(valid, start, v, resolution, batch):
                 for g in goals:
-                    if segment_valid(valid, v, g, resolution):
+                    if segment_valid(valid, v, g, resolution, batch):
                         return JointPlanResult(np.vstack([start, v, g]), time.perf_counter() - t0, True)
     space = ob.RealVectorStateSpace(6)
     bounds = ob.RealVectorBounds(6)
@@ -103,6 +144,8 @@ def plan_joint_path(valid: Callable[[np.ndarray], bool], start: np.ndarray, goal
     ss.setStateValidityChecker(checker)
     si = ss.getSpaceInformation()
     si.setStateValidityCheckingResolution(min(1.0, resolution / space.getMaximumExtent()))
+    if batch is not None and planner == "RRTConnect":
+        si.setMotionValidator(SegmentMotionValidator(si, batch, resolution))
     st = space.allocState()
     for i in range(6):
         st[i] = float(start[i])
@@ -127,7 +170,7 @@ def plan_joint_path(valid: Callable[[np.ndarray], bool], start: np.ndarray, goal
     if simplify:
         ps = og.PathSimplifier(si)
         ps.reduceVertices(sol)
-        ps.ropeShortcutPath(sol)
+        ps.ropeShortcutPath(sol, rope_delta)
         ps.reduceVertices(sol)
     path = np.array([[sol.getState(k)[i] for i in range(6)] for k in range(sol.getStateCount())])
     return JointPlanResult(path, time.perf_counter() - t0, False)

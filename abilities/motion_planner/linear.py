@@ -73,7 +73,7 @@ def plan_linear(planner: MotionPlanner, state: CellState, robot_id: str, target:
         if jump > o.linear_max_joint_step:
             raise Unreachable(robot_id, target, f"{where} needs a joint jump of {jump:.3f} rad "
                               f"(> {o.linear_max_joint_step} rad: singularity or branch switch)")
-        if not segment_valid(valid, path[-1], q, o.resolution):
+        if not segment_valid(valid, path[-1], q, o.resolution, planner._batch_validator(world)):
             n = max(1, math.ceil(float(np.linalg.norm(q - path[-1])) / o.resolution))
             pairs: list[tuple[str, str]] = []
             for j in range(n + 1):

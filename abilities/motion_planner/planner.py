@@ -16,7 +16,7 @@ import numpy as np
 from abilities.motion_planner.cache import PlanCache, plan_key
 from abilities.motion_planner.errors import GoalInCollision, NoPlan, StartInCollision, Unreachable
 from abilities.motion_planner.ik import ik_solutions, ur_ik
-from abilities.motion_planner.joint_planner import plan_joint_path, seed_ompl
+from abilities.motion_planner.joint_planner import BatchValid, plan_joint_path, seed_ompl
 from abilities.motion_planner.kinematics import JOINT_NAMES, UR5E_DH, RobotKinematics
 from abilities.motion_planner.state import CellState
 from abilities.motion_planner.trajectory import Trajectory, TrajectoryLimits, time_parametrize
@@ -34,11 +34,12 @@ class PlannerOptions:
     """How the planner plans.
 
     `planner`: an OMPL geometric planner name (RRTConnect by default); `range` [rad] its
-    maximum extension (0: OMPL's default). `timeout` [s] per query.
+    maximum extension (0: OMPL's default, 20% of the space's extent, ~6 rad for +-2pi
+    joints). `timeout` [s] per query.
     `resolution` [rad]: joint-space distance between collision-checked states on every motion.
     `try_direct`: check the straight joint segment to each goal, then through home, before
-    sampling. `simplify`: one pass of OMPL's PathSimplifier (vertex reduction, shortcutting,
-    vertex reduction). `naive_collision`: test every
+    sampling. `simplify`: one pass of OMPL's PathSimplifier (vertex reduction, rope
+    shortcutting with step `rope_delta`, vertex reduction). `naive_collision`: test every
     object pair with no broad phase (the bench baseline). `linear_step` [m] and
     `linear_angle_step` [rad]: TCP interpolation of linear moves; `linear_max_joint_step`
     [rad]: the largest joint change allowed between two linear waypoints (continuity).
@@ -46,11 +47,12 @@ class PlannerOptions:
     """
 
     planner: str = "RRTConnect"
-    range: float = 0.0
+    range: float = 2.0
     timeout: float = 2.0
     resolution: float = 0.02
     try_direct: bool = True
     simplify: bool = True
+    rope_delta: float = 3.0
     naive_collision: bool = False
     linear_step: float = 0.005
     linear_angle_step: float = 0.05
@@ -132,6 +134,10 @@ class MotionPlanner:
     def _validator(self, world: CollisionWorld) -> Callable[[np.ndarray], bool]:
         return world.is_valid_naive if self.options.naive_collision else world.is_valid
 
+    def _batch_validator(self, world: CollisionWorld) -> BatchValid | None:
+        """The batched check of many states (None for the naive baseline: one by one)."""
+        return None if self.options.naive_collision else world.states_valid
+
     # -- planning ------------------------------------------------------------------------
     def _start(self, state: CellState, robot_id: str) -> tuple[np.ndarray, CollisionWorld]:
         k = self._robot(robot_id)
@@ -207,7 +213,8 @@ class MotionPlanner:
         res = plan_joint_path(self._validator(world), q0, goals, self._robot(robot_id).limits, o.planner,
                               o.timeout - (time.perf_counter() - t0), o.resolution,
                               try_direct=o.try_direct, simplify=o.simplify, planner_range=o.range,
-                              via=[self._robot(robot_id).home])
+                              via=[self._robot(robot_id).home], rope_delta=o.rope_delta,
+                              batch=self._batch_validator(world))
         if res.path is None:
             raise NoPlan(robot_id, target, time.perf_counter() - t0, f"{o.planner} found no path within {o.timeout:.3f} s")
         self.last_path = res.path

@@ -193,6 +193,13 @@ class CollisionWorld:
         self.checks += 1
         return self.coal.valid(q)
 
+    def states_valid(self, states: np.ndarray) -> bool:
+        """True when every row of `states` (N x 6) [rad] is valid (`is_valid`), checked in
+        row order in one C++ call that stops at the first invalid row."""
+        bad = self.coal.first_invalid(states)
+        self.checks += len(states) if bad is None else bad + 1
+        return bad is None
+
     def is_valid_fcl(self, q: np.ndarray) -> bool:
         """The same answer as `is_valid` with python-fcl (broad phase, narrow phase on
         overlapping bounding boxes, the first hit stops): an independent implementation, used
