@@ -4,7 +4,9 @@ arms: before each delegated call the twin's joints are set to the arms' actual j
 
 Hardware abilities and what they do on the arm:
 
-* `execute_trajectory(robot, trajectory)`: URScript servoj program (see `abilities.ur.urscript`);
+* `execute_trajectory(robot, trajectory)`: with a cell, first checked in the twin against the
+  other arms' running trajectories (refused, `MotionRefused`, before the arm moves); then a
+  URScript servoj program (see `abilities.ur.urscript`);
 * `gripper_close` / `gripper_open`: Robotiq socket (activate, `SET POS/SPE/FOR`, `GTO 1`,
   wait for OBJ); closing on nothing (OBJ 3) fails when `require_object`;
 * `screwdriver_pick`: `screw_pick_output` on (held while the bit holds the screw), wait
@@ -31,7 +33,9 @@ from scipy.spatial.transform import Rotation
 from abilities.motion_planner import CellState, Trajectory
 from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.trajectory import TrajectoryLimits, time_parametrize
+from abilities.sim.motion_check import Contact, first_contact
 from abilities.sim.services import SimServices
+from abilities.sim.twin import Motion
 from abilities.ur.arm import Arm, ArmError
 from abilities.ur.config import UrOptions
 from abilities.ur.robotiq import OBJ_AT_POSITION
@@ -47,6 +51,18 @@ class UrError(RuntimeError):
     def __init__(self, ability: str, message: str) -> None:
         super().__init__(message)
         self.ability = ability
+
+
+class MotionRefused(UrError):
+    """The twin found `robot`'s trajectory in collision `after` [s] into it (with the other
+    arms moving along their running trajectories): `pairs` in contact. The arm did not move."""
+
+    def __init__(self, robot: str, contact: Contact) -> None:
+        pairs = ", ".join(f"{a}-{b}" for a, b in contact.pairs)
+        super().__init__("execute_trajectory", f"robot '{robot}' would collide {contact.after:.3f} s into its "
+                         f"trajectory: {pairs}; it did not move (did another robot move after this trajectory "
+                         "was planned?)")
+        self.robot, self.after, self.pairs = robot, contact.after, contact.pairs
 
 
 def as_trajectory(robot: str, value: Any, services: SimServices | None) -> tuple[np.ndarray, np.ndarray]:
@@ -89,6 +105,8 @@ class Controller:
                  clock: Callable[[], float]) -> None:
         self.arms, self.options, self.services, self.clock = arms, options, services, clock
         self.lock = threading.RLock()
+        self.running: dict[str, Motion] = {}
+        """robot -> the trajectory it follows now, on the backend clock (for the motion check)."""
         self.tools = dict(options.tools)
         if services is not None:
             self.tools |= {r.tool: r.id for r in services.ctx.cell.robots if r.tool}
@@ -150,14 +168,37 @@ class Controller:
             raise
 
     # -- handlers ------------------------------------------------------------------------
+    def check_motion(self, robot: str, times: np.ndarray, positions: np.ndarray) -> None:
+        """With a cell: check the trajectory in the twin against the other arms' running
+        trajectories (`abilities.sim.motion_check`) and book it; raises `MotionRefused`."""
+        s = self.services
+        if s is None:
+            return
+        with self.lock:
+            t = self.clock()
+            self.sync()
+            if s.options.check_motion:
+                traj = Trajectory(robot=robot, joint_names=JOINT_NAMES, times=(times - times[0]).tolist(),
+                                  positions=positions.tolist())
+                try:
+                    s.twin.motion.update({r: m for r, m in self.running.items() if r != robot and t < m.end})
+                    hit = first_contact(s, robot, traj, t, s.options.check_step)
+                finally:
+                    self.sync()
+                if hit is not None:
+                    raise MotionRefused(robot, hit)
+            self.running[robot] = Motion(t, times - times[0], positions)
+
     def execute_trajectory(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
         robot = str(args["robot"])
         arm = self.arm(robot)
         times, positions = as_trajectory(robot, args["trajectory"], self.services)
+        self.check_motion(robot, times, positions)
         try:
             arm.follow(times, positions, cancel)
         finally:
             with self.lock:
+                self.running.pop(robot, None)
                 self.sync()
 
     def get_robot_pose(self, args: Mapping[str, Any], cancel: threading.Event) -> Pose:
@@ -239,4 +280,4 @@ class Controller:
         self._booked("screwdriver_drive", args, act, undo)
 
 
-__all__ = ["HARDWARE", "ArmError", "Controller", "UrError", "as_trajectory", "base_pose"]
+__all__ = ["HARDWARE", "ArmError", "Controller", "MotionRefused", "UrError", "as_trajectory", "base_pose"]

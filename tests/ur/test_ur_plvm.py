@@ -14,6 +14,8 @@ from ur_fixtures import Arms, hosts_option, random_hosts
 
 import vm.backends
 from abilities.ur.backend import UrBackend, create_backend
+from abilities.ur.controller import MotionRefused
+from vm.backend import AbilityCall
 from vm.cli import main as plvm_main
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "paper_profiles"
@@ -123,3 +125,20 @@ def test_bad_backend_input_exits_2(tmp_path: Path, created: list[UrBackend], cap
     assert rc == 2 and "ur_up are not in cell" in capsys.readouterr().err
     rc, _ = run(tmp_path, "ur", "hosts=ur_left@127.0.0.2", f"cell={tmp_path / 'missing.json'}", f"design={tmp_path / 'missing.json'}")
     assert rc == 2 and "missing.json" in capsys.readouterr().err
+
+
+def test_a_colliding_trajectory_is_refused_before_the_arm_moves(arms: Arms) -> None:
+    emus = arms()
+    b = create_backend({"hosts": hosts_option(emus), **dict(o.split("=", 1) for o in CONTEXT)})
+    try:
+        q0 = b.arms["ur_right"].joints()
+        down = q0.copy()
+        down[1] += 1.6  # the shoulder swings the arm down through the table
+        traj = {"times": [0.0, 1.0], "positions": [q0.tolist(), down.tolist()]}
+        b.start(AbilityCall(1, "execute_trajectory", "robot_controller", {"robot": "ur_right", "trajectory": traj}))
+        c = b.wait_next()
+        assert isinstance(c.error, MotionRefused) and c.error.robot == "ur_right"
+        assert any("table" in " ".join(p) for p in c.error.pairs), c.error.pairs
+        np.testing.assert_allclose(b.arms["ur_right"].joints(), q0, atol=1e-12)  # it did not move
+    finally:
+        b.close()
