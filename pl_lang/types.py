@@ -67,6 +67,24 @@ def value_repr(v: Any) -> str:
     return to_str(v)
 
 
+def short_repr(v: Any, items: int = 4, width: int = 160) -> str:
+    """`value_repr` for logs and the debugger: lists and records beyond `items` entries show
+    their first ones and a count (`[1, 2, 3, 4, ... 996 more]`), at most `width` characters."""
+
+    def walk(x: Any) -> str:
+        if isinstance(x, list):
+            head = ", ".join(walk(e) for e in x[:items])
+            return "[" + head + (f", ... {len(x) - items} more" if len(x) > items else "") + "]"
+        if isinstance(x, dict):
+            keys = list(x)
+            head = ", ".join(f"{k}: {walk(x[k])}" for k in keys[:items])
+            return "{" + head + (f", ... {len(keys) - items} more" if len(keys) > items else "") + "}"
+        return value_repr(x)
+
+    text = walk(v)
+    return text if len(text) <= width else text[:width - 3] + "..."
+
+
 def to_str(v: Any) -> str:
     """The text `print` and `str` give a value."""
     if v is None:

@@ -135,3 +135,12 @@ def test_registry_extension_and_validation() -> None:
     errors = Checker(unit, reg).run()
     assert [e.line for e in errors] == [2]
     assert "takes 1 argument, got 2" in errors[0].message
+
+
+def test_short_repr_abbreviates_long_values_for_logs() -> None:
+    from pl_lang.types import short_repr
+
+    assert short_repr(list(range(10))) == "[0, 1, 2, 3, ... 6 more]"
+    assert short_repr({"a": 1, "b": "x"}) == '{a: 1, b: "x"}'
+    assert short_repr([[0.5] * 6] * 500, width=40) == "[[0.5, 0.5, 0.5, 0.5, ... 2 more], [0..."
+    assert len(short_repr([list(range(100))] * 100)) <= 160

@@ -23,7 +23,7 @@ from fcm.pose import Pose
 from pl_lang import ast as A
 from pl_lang.errors import PLError
 from pl_lang.loader import Unit, load_file
-from pl_lang.types import value_repr
+from pl_lang.types import short_repr
 from vm.backend import Backend, Closes, ReportsKPIs, ReportsParts
 from vm.backends import UnknownBackend, available, get_factory
 from vm.bytecode import disassemble
@@ -105,7 +105,7 @@ def report(result: RunResult, backend: Backend, unit: Unit | None = None) -> dic
 
 def _log_calls(backend: Backend) -> None:
     for c in getattr(backend, "calls", []):
-        args = ", ".join(f"{k}={value_repr(v)}" for k, v in c.args.items())
+        args = ", ".join(f"{k}={short_repr(v)}" for k, v in c.args.items())
         where = f"branch {c.branch}" if c.branch else "main"
         print(f"[{c.start:8.3f}s .. {c.end if c.end is not None else float('nan'):8.3f}s] {where}: {c.name}({args})",
               file=sys.stderr)

@@ -19,7 +19,7 @@ from typing import Any, TextIO
 from pl_lang import ast as A
 from pl_lang.errors import source_line
 from pl_lang.loader import Unit
-from pl_lang.types import value_repr
+from pl_lang.types import short_repr, value_repr
 from vm.backend import Backend
 from vm.bytecode import Op
 from vm.debugger import CallLog, DebugHooks, tasks
@@ -237,7 +237,7 @@ class Repl:
         if not calls:
             self.say("no ability call yet")
         for c in calls:
-            args = ", ".join(f"{k}={value_repr(v)}" for k, v in c.args.items())
+            args = ", ".join(f"{k}={short_repr(v)}" for k, v in c.args.items())
             end = "running" if c.end is None else f"{c.end:.3f} s"
             state = " cancelled" if c.cancelled else (f" error: {c.error}" if c.error else "")
             where = f"branch {c.branch}" if c.branch else "main"
