@@ -121,6 +121,22 @@ class UrBackend:
     def now(self) -> float:
         return time.monotonic() - self._t0
 
+    def kpis(self) -> dict[str, Any]:
+        """Measured on the arms: `cycle_time` (wall clock since the backend started [s]),
+        `moving_time` per robot (wall clock in motion programs [s]), `energy` [J] estimated as
+        the sim backend does (UR5e nominal power times moving time, `planning.kpi.UR5E_POWER`;
+        not measured), and the BOP's `tooling_cost` [EUR] when a BOP was given."""
+        from planning.kpi import UR5E_POWER
+
+        with self.controller.lock:
+            moving = dict(self.controller.moving_time)
+        out: dict[str, Any] = {"cycle_time": self.now(), "moving_time": moving,
+                               "energy": UR5E_POWER * sum(moving.values())}
+        bop = self.services.ctx.bop if self.services is not None else None
+        if bop is not None and bop.kpis.tooling_cost is not None:
+            out["tooling_cost"] = bop.kpis.tooling_cost
+        return out
+
     def part_poses(self) -> dict[str, Pose]:
         """The twin's part poses [m] (empty without a cell)."""
         if self.services is None:

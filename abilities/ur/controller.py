@@ -107,6 +107,8 @@ class Controller:
         self.lock = threading.RLock()
         self.running: dict[str, Motion] = {}
         """robot -> the trajectory it follows now, on the backend clock (for the motion check)."""
+        self.moving_time: dict[str, float] = {r: 0.0 for r in arms}
+        """robot -> wall-clock time [s] spent in motion programs so far."""
         self.tools = dict(options.tools)
         if services is not None:
             self.tools |= {r.tool: r.id for r in services.ctx.cell.robots if r.tool}
@@ -194,10 +196,12 @@ class Controller:
         arm = self.arm(robot)
         times, positions = as_trajectory(robot, args["trajectory"], self.services)
         self.check_motion(robot, times, positions)
+        t0 = time.monotonic()
         try:
             arm.follow(times, positions, cancel)
         finally:
             with self.lock:
+                self.moving_time[robot] = self.moving_time.get(robot, 0.0) + time.monotonic() - t0
                 self.running.pop(robot, None)
                 self.sync()
 
