@@ -200,9 +200,8 @@ class MotionPlanner:
         if len(g) != 6 or not k.within_limits(g):
             raise Unreachable(robot_id, self.fk(robot_id, list(g)) if len(g) == 6 else Pose(),
                               f"goal joints {np.round(g, 3).tolist()} outside the joint limits")
-        pairs = world.colliding_pairs(g)
-        if pairs:
-            raise GoalInCollision(robot_id, tuple(float(v) for v in g), tuple(pairs))
+        if not world.is_valid(g):  # the pairs (python-fcl, all of them) only to name them
+            raise GoalInCollision(robot_id, tuple(float(v) for v in g), tuple(world.colliding_pairs(g)))
         traj = self._plan_to(world, robot_id, q0, [g], tuple(float(v) for v in g), t0)
         self.cache.put(key, traj)
         return traj

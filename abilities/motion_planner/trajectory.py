@@ -88,6 +88,21 @@ def _profile(length: float, v: float, a: float, j: float) -> RuckigTrajectory:
     return traj
 
 
+def profile_positions(prof: RuckigTrajectory, times: np.ndarray) -> np.ndarray:
+    """Positions of a one-degree-of-freedom ruckig profile at `times` [s], all at once: the
+    seven constant-jerk phases evaluated with numpy (the same polynomials as ruckig's
+    `at_time`); a profile with a braking pre-phase is sampled with `at_time`."""
+    pr = prof.profiles[0][0]
+    if pr.brake.duration > 0.0:
+        return np.array([prof.at_time(float(t))[0][0] for t in times])
+    ends = np.cumsum(pr.t)
+    starts = ends - np.asarray(pr.t)
+    i = np.minimum(np.searchsorted(ends, times, side="right"), 6)
+    dt = np.clip(times - starts[i], 0.0, None)
+    p, v, a, j = (np.asarray(x)[i] for x in (pr.p[:7], pr.v[:7], pr.a[:7], pr.j))
+    return p + dt * (v + dt * (a / 2 + dt * j / 6))
+
+
 def _scaled_limit(limit: np.ndarray, directions: np.ndarray) -> float:
     """The largest path-parameter rate keeping |direction_i| * rate <= limit_i for all segments."""
     with np.errstate(divide="ignore"):
@@ -112,7 +127,7 @@ def _sample_polyline(path: np.ndarray, limits: TrajectoryLimits) -> tuple[np.nda
     prof = _profile(float(cum[-1]), v, a, j)
     n = max(1, math.ceil(prof.duration * limits.rate))
     times = np.minimum(np.arange(n + 1) / limits.rate, prof.duration)
-    s = np.array([prof.at_time(float(t))[0][0] for t in times])
+    s = profile_positions(prof, times)
     s[-1] = cum[-1]
     s = np.clip(s, 0.0, cum[-1])
     q = np.column_stack([np.interp(s, cum, pts[:, i]) for i in range(path.shape[1])])

@@ -16,7 +16,7 @@ from abilities.motion_planner import (
     Unreachable,
 )
 from abilities.motion_planner.linear import tcp_line
-from abilities.motion_planner.trajectory import time_parametrize
+from abilities.motion_planner.trajectory import _profile, profile_positions, time_parametrize
 from fcm.pose import Pose
 
 DOWN = Pose.from_xyz_rpy(0, 0, 0, math.pi, 0, 0)
@@ -115,3 +115,12 @@ def test_time_parametrization_limits_and_rate() -> None:
     first = q[t <= t[np.argmin(np.linalg.norm(q - path[1], axis=1))]]
     d = path[1] / np.linalg.norm(path[1])
     assert np.allclose(first - np.outer(first @ d, d), 0, atol=1e-12)
+
+
+@pytest.mark.parametrize(("length", "v"), [(3.0, 3.0), (0.05, 3.0), (2.0, 0.4), (1e-4, 1.0)])
+def test_vectorised_profile_sampling_matches_ruckig(length: float, v: float) -> None:
+    """`profile_positions` (numpy over the seven jerk phases) equals ruckig's `at_time`."""
+    prof = _profile(length, v, 2.5, 15.0)
+    times = np.linspace(0.0, prof.duration, 257)
+    expected = np.array([prof.at_time(float(t))[0][0] for t in times])
+    assert np.allclose(profile_positions(prof, times), expected, atol=1e-12, rtol=0)
