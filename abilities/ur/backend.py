@@ -85,11 +85,9 @@ class UrBackend:
             self._running.add(call.id)
         try:
             robot = self.controller.robot_of(call.name, call.args) if call.name in HARDWARE else None
-            worker = self._workers[""] if robot is None else self._workers.get(robot)
-            if worker is None:
-                self.controller.arm(robot or "")
-                return
-            worker.jobs.put((call, cancel))
+            if robot is not None:
+                self.controller.arm(robot)  # raises UrError naming the configured robots
+            self._workers[robot or ""].jobs.put((call, cancel))
         except Exception as e:  # a call that cannot be routed completes at once with its error
             self._done.put(Completion(call.id, None, e))
 
@@ -166,14 +164,17 @@ class UrBackend:
             self._done.put(Completion(call.id, None, e))
 
 
-def _services(options: Mapping[str, str]) -> SimServices | None:
-    """The twin's services when a cell is given (the sim backend's context options)."""
-    if not any(k in options for k in ("bop", "cell", "design")):
-        return None
+def twin_services(options: Mapping[str, str]) -> SimServices | None:
+    """The twin's services when a cell is given (the sim backend's context options, or a
+    `# bop: FILE` line in the program); None when there is none."""
     from abilities.sim.context import SimSetupError
 
     try:
         ctx = load_context(options)
+    except SimSetupError:
+        if any(k in options for k in ("bop", "cell", "design")):
+            raise
+        return None
     except FCMError as e:
         raise SimSetupError(str(e)) from None
     planner_options = PlannerOptions()
@@ -190,7 +191,7 @@ def create_backend(options: Mapping[str, str]) -> UrBackend:
     backend's `bop`/`cell`/`design`/`tooling`/`timeout` for planning and the twin). Bad
     options raise `UrSetupError` (a ValueError); an arm that cannot be reached `ArmError`."""
     opts = parse_options(options)
-    services = _services(options)
+    services = twin_services(options)
     if services is not None:
         robots = {r.id for r in services.ctx.cell.robots}
         unknown = [r for r, _ in opts.hosts if r not in robots]

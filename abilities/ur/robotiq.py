@@ -74,11 +74,17 @@ class RobotiqGripper:
             raise GripperError(self.host, f"'{line}' answered {answer!r}")
 
     def activate(self, timeout: float = 5.0) -> None:
-        """Activate (STA 3) unless it is already active."""
-        if self.get("STA") == 3:
+        """Activate (STA 3) unless it is already active: reset first (`ACT 0`, `ATR 0`, wait
+        for STA 0; this clears a fault), then `ACT 1` and wait for STA 3."""
+        if self.get("STA") == 3 and self.get("FLT") == 0:
             return
-        self.set(ACT=1)
+        self.set(ACT=0, ATR=0)
         deadline = time.monotonic() + timeout
+        while self.get("STA") != 0:
+            if time.monotonic() > deadline:
+                raise GripperError(self.host, f"did not reset after {timeout} s (STA {self.get('STA')}, FLT {self.get('FLT')})")
+            time.sleep(0.02)
+        self.set(ACT=1)
         while self.get("STA") != 3:
             if time.monotonic() > deadline:
                 raise GripperError(self.host, f"not activated after {timeout} s (STA {self.get('STA')})")

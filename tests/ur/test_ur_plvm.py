@@ -13,8 +13,9 @@ import pytest
 from ur_fixtures import Arms, hosts_option, random_hosts
 
 import vm.backends
-from abilities.ur.backend import UrBackend, create_backend
+from abilities.ur.backend import UrBackend, create_backend, twin_services
 from abilities.ur.controller import MotionRefused
+from planning.cli import main as aaplan_main
 from vm.backend import AbilityCall
 from vm.cli import main as plvm_main
 
@@ -146,3 +147,18 @@ def test_a_colliding_trajectory_is_refused_before_the_arm_moves(arms: Arms) -> N
         np.testing.assert_allclose(b.arms["ur_right"].joints(), q0, atol=1e-12)  # it did not move
     finally:
         b.close()
+
+
+def test_the_twin_context_comes_from_options_or_the_program_header(tmp_path: Path) -> None:
+    bop = tmp_path / "bop.json"
+    assert aaplan_main(["plan", str(EXAMPLE / "design_v2.json"), "--cell", str(EXAMPLE / "cell.json"),
+                        "--tooling", str(EXAMPLE / "tooling.json"), "-o", str(bop)]) == 0
+    prog = tmp_path / "p.pl"
+    prog.write_text('# bop: bop.json\nprogram "x" { print(1) }\n', encoding="utf-8")
+    from_header = twin_services({"program": str(prog)})
+    assert from_header is not None and from_header.ctx.bop is not None
+    assert {r.id for r in from_header.ctx.cell.robots} == {"ur_left", "ur_right"}
+    prog.write_text('program "x" { print(1) }\n', encoding="utf-8")
+    assert twin_services({"program": str(prog)}) is None  # no cell: hardware abilities only
+    with pytest.raises(ValueError, match="design missing"):
+        twin_services({"cell": str(EXAMPLE / "cell.json")})
