@@ -6,10 +6,11 @@ of a broad-phase query through a Python callback, which dominated the planner's 
 the same shapes (the same triangles, boxes, spheres and cylinders, placed identically) are
 coal objects: static ones on pinocchio's universe joint, moving ones on the arm's joints of a
 model rooted in the cell frame, and one collision pair per (moving, other) pair that is not
-an allowed contact. `pin.computeCollisions(model, data, broad_phase_manager, q, True)` then does
-forward kinematics, the placements, coal's broad phase (dynamic AABB tree) and the narrow
-phase of the listed pairs whose boxes overlap (the first hit stops) without returning to
-Python: ~19 us per valid state on the paper cell against ~40 us with python-fcl's broad phase. It gives the same answer as python-fcl's
+an allowed contact. `pin.computeCollisionsInParallel(1, broad_phase_pool, states, True, True)` then
+does, for a batch of states in order, forward kinematics, the placements, coal's broad phase
+(dynamic AABB tree) and the narrow phase of the listed pairs whose boxes overlap (the first
+colliding state stops it) without returning to Python: ~14-19 us per valid state on the paper
+cell against ~40 us with python-fcl's broad phase (~260 us for its all-pairs loop). It gives the same answer as python-fcl's
 all-pairs test (tests/motion_planner/test_world.py, 300 random states).
 """
 
@@ -64,27 +65,24 @@ class CoalChecker:
                  moving: Sequence[tuple[str, fcl.CollisionGeometry, int, np.ndarray]],
                  world_pairs: Sequence[tuple[int, int]], self_pairs: Sequence[tuple[int, int]]) -> None:
         self.model = model
-        self.data = model.createData()
         gm = pin.GeometryModel()
         sid = [gm.addGeometryObject(pin.GeometryObject(f"static:{i}:{n}", 0, pin.SE3(m), coal_geometry(g)))
                for i, (n, g, m) in enumerate(static)]
         mid = [gm.addGeometryObject(pin.GeometryObject(f"moving:{i}:{n}", j, pin.SE3(m), coal_geometry(g)))
                for i, (n, g, j, m) in enumerate(moving)]
-        # world pairs (table, jigs, parts, the other arm) first: most invalid states stop there
         for a, b in world_pairs:
             gm.addCollisionPair(pin.CollisionPair(mid[a], sid[b]))
         for a, b in self_pairs:
             gm.addCollisionPair(pin.CollisionPair(mid[a], mid[b]))
         self.geom_model = gm
-        self.geom_data = gm.createData()
         self.pairs = len(gm.collisionPairs)
-        self.manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(model, gm, self.geom_data)
+        # one broad-phase manager (its own copy of the models) for single and batched queries
         self._pool = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(model, gm, 1)
 
     def valid(self, q: np.ndarray) -> bool:
         """True when no pair collides at `q` [rad]: broad phase (dynamic AABB tree), then
         the narrow phase of the listed pairs whose boxes overlap; the first collision stops."""
-        return not pin.computeCollisions(self.model, self.data, self.manager, q, True)
+        return not pin.computeCollisionsInParallel(1, self._pool, np.asarray(q, dtype=float).reshape(-1, 1), True, True)[0]
 
     def first_invalid(self, states: np.ndarray) -> int | None:
         """The index of the first row of `states` (N x 6) [rad] in collision, or None: the
@@ -92,7 +90,3 @@ class CoalChecker:
         collision with one thread, stopping at the first colliding row)."""
         hits = pin.computeCollisionsInParallel(1, self._pool, np.asfortranarray(states.T), True, True)
         return int(np.argmax(hits)) if hits.any() else None
-
-    def valid_all_pairs(self, q: np.ndarray) -> bool:
-        """`valid` without the broad phase: every listed pair's narrow phase."""
-        return not pin.computeCollisions(self.model, self.data, self.geom_model, self.geom_data, q, True)
