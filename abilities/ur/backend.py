@@ -126,8 +126,7 @@ class UrBackend:
         not measured), and the BOP's `tooling_cost` [EUR] when a BOP was given."""
         from planning.kpi import UR5E_POWER
 
-        with self.controller.lock:
-            moving = dict(self.controller.moving_time)
+        moving = self.controller.measured_moving_time()
         out: dict[str, Any] = {"cycle_time": self.now(), "moving_time": moving,
                                "energy": UR5E_POWER * sum(moving.values())}
         bop = self.services.ctx.bop if self.services is not None else None
@@ -140,6 +139,7 @@ class UrBackend:
         if self.services is None:
             return {}
         with self.controller.lock:
+            self.controller.sync()
             return self.services.twin.part_poses(self.now())
 
     def close(self) -> None:

@@ -105,6 +105,9 @@ class Controller:
                  clock: Callable[[], float]) -> None:
         self.arms, self.options, self.services, self.clock = arms, options, services, clock
         self.lock = threading.RLock()
+        """Guards the twin and the motion planner (planning queries, the motion check, bookings)."""
+        self._motions = threading.Lock()
+        """Guards `running` and `moving_time` (taken after `lock` when both are)."""
         self.running: dict[str, Motion] = {}
         """robot -> the trajectory it follows now, on the backend clock (for the motion check)."""
         self.moving_time: dict[str, float] = {r: 0.0 for r in arms}
@@ -182,14 +185,17 @@ class Controller:
             if s.options.check_motion:
                 traj = Trajectory(robot=robot, joint_names=JOINT_NAMES, times=(times - times[0]).tolist(),
                                   positions=positions.tolist())
+                with self._motions:
+                    others = {r: m for r, m in self.running.items() if r != robot and t < m.end}
                 try:
-                    s.twin.motion.update({r: m for r, m in self.running.items() if r != robot and t < m.end})
+                    s.twin.motion.update(others)
                     hit = first_contact(s, robot, traj, t, s.options.check_step)
                 finally:
                     self.sync()
                 if hit is not None:
                     raise MotionRefused(robot, hit)
-            self.running[robot] = Motion(t, times - times[0], positions)
+            with self._motions:  # booked before the lock is released: the next check sees it
+                self.running[robot] = Motion(t, times - times[0], positions)
 
     def execute_trajectory(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
         robot = str(args["robot"])
@@ -199,11 +205,15 @@ class Controller:
         t0 = time.monotonic()
         try:
             arm.follow(times, positions, cancel)
-        finally:
-            with self.lock:
+        finally:  # the twin takes the arm's joints at its next use (`sync`)
+            with self._motions:
                 self.moving_time[robot] = self.moving_time.get(robot, 0.0) + time.monotonic() - t0
                 self.running.pop(robot, None)
-                self.sync()
+
+    def measured_moving_time(self) -> dict[str, float]:
+        """robot -> wall-clock time [s] spent in motion programs so far."""
+        with self._motions:
+            return dict(self.moving_time)
 
     def get_robot_pose(self, args: Mapping[str, Any], cancel: threading.Event) -> Pose:
         robot = str(args["robot"])
