@@ -9,9 +9,9 @@ offset, in UR's Base frame, as `[x, y, z, rx, ry, rz]` ([m], rotation vector [ra
 
 URScript: a program is a `def name():` (or `sec name():`) block, or single statements. The
 interpreter runs its statements in order on its own thread (a new program aborts the running
-one, as on a real controller) and understands only this subset (anything else stops the
-program with an error message in `errors`): `movej(q, a, v, t, r)`, `servoj(q, a, v, t,
-lookahead_time, gain)`, `stopj(a)`, `speedj` is not supported, `sleep(t)`, `sync()`,
+one, as on a real controller) and understands only this subset (anything else, `speedj` and
+`movel` included, stops the program with an error message in `errors`): `movej(q, a, v, t,
+r)`, `servoj(q, a, v, t, lookahead_time, gain)`, `stopj(a)`, `sleep(t)`, `sync()`,
 `set_tool_digital_out(n, b)`, `set_standard_digital_out(n, b)`,
 `set_configurable_digital_out(n, b)`, `write_output_integer_register(n, v)`,
 `write_output_float_register(n, v)`, `write_output_boolean_register(n, b)`, `textmsg(...)`.

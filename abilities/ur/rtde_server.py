@@ -114,10 +114,7 @@ class RTDEServer:
             pass
         finally:
             c.started.clear()
-            self.stopping_client(c)
-
-    def stopping_client(self, c: _Client) -> None:
-        c.outputs = []
+            c.outputs = []
 
     def _request(self, c: _Client, kind: int, payload: bytes) -> None:
         if kind == rp.REQUEST_PROTOCOL_VERSION:
