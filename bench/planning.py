@@ -161,7 +161,7 @@ def main(argv: list[str] | None = None) -> int:
         "metrics": {"ours": res_ours, "ompl_default_rrtconnect_naive_check": res_base,
                     "config": {"planner": ours.planner, "resolution_rad": ours.resolution, "range_rad": ours.range,
                                "try_direct": ours.try_direct, "simplify": ours.simplify, "rope_delta": ours.rope_delta,
-                               "timeout_s": ours.timeout, "collision": "coal via pinocchio (airo-models meshes), broad phase, one C++ call per state"}},
+                               "timeout_s": ours.timeout, "collision": "coal via pinocchio (airo-models meshes), broad phase, one C++ call per motion"}},
         "anchors": {"ompl_default_rrtconnect_naive_check_median_ms (measured)": res_base["median_ms"],
                     "moveit_ompl_ur5_ms (published)": "30-100", "curobo_median_ms (published, GPU)": 31,
                     "vamp_us (published, primitive geometry)": 35},
