@@ -16,6 +16,8 @@ all-pairs test (tests/motion_planner/test_world.py, 300 random states).
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 from collections.abc import Sequence
 
 import coal
@@ -26,6 +28,31 @@ import pinocchio as pin
 from abilities.motion_planner.collision import bvh_mesh
 
 _COAL: dict[int, tuple[fcl.CollisionGeometry, coal.CollisionGeometry]] = {}
+
+
+def _libgomp() -> ctypes.CDLL | None:
+    name = ctypes.util.find_library("gomp")
+    try:
+        return ctypes.CDLL(name) if name else None
+    except OSError:
+        return None
+
+
+_GOMP = _libgomp()
+"""pinocchio's batch collision sets OpenMP's process-wide thread count to the one it is given;
+`_batch` puts the previous value back so that other OpenMP users in the process keep theirs."""
+
+
+def _batch(pool: object, states_t: np.ndarray) -> np.ndarray:
+    """pinocchio's batch collision with one thread, stopping at the first colliding column."""
+    if _GOMP is None:
+        return pin.computeCollisionsInParallel(1, pool, states_t, True, True)
+    before = _GOMP.omp_get_max_threads()
+    try:
+        return pin.computeCollisionsInParallel(1, pool, states_t, True, True)
+    finally:
+        if before != 1:
+            _GOMP.omp_set_num_threads(before)
 
 
 def coal_geometry(g: fcl.CollisionGeometry) -> coal.CollisionGeometry:
@@ -82,11 +109,11 @@ class CoalChecker:
     def valid(self, q: np.ndarray) -> bool:
         """True when no pair collides at `q` [rad]: broad phase (dynamic AABB tree), then
         the narrow phase of the listed pairs whose boxes overlap; the first collision stops."""
-        return not pin.computeCollisionsInParallel(1, self._pool, np.asarray(q, dtype=float).reshape(-1, 1), True, True)[0]
+        return not _batch(self._pool, np.asarray(q, dtype=float).reshape(-1, 1))[0]
 
     def first_invalid(self, states: np.ndarray) -> int | None:
         """The index of the first row of `states` (N x 6) [rad] in collision, or None: the
         same test as `valid` on every row, in row order, in one call (pinocchio's batch
         collision with one thread, stopping at the first colliding row)."""
-        hits = pin.computeCollisionsInParallel(1, self._pool, np.asfortranarray(states.T), True, True)
+        hits = _batch(self._pool, np.asfortranarray(states.T))
         return int(np.argmax(hits)) if hits.any() else None

@@ -1,10 +1,12 @@
-"""Joint-space planning with OMPL and the FCL validity checker.
+"""Joint-space planning with OMPL and the FCL-family (coal) validity checker.
 
-The state space is the robot's 6 joints within its limits; motions are validated by OMPL's
-discrete motion validator every `resolution` [rad] of joint-space (Euclidean) distance.
-Before sampling, the straight segment start-goal is checked at the same resolution
-(`try_direct`); a found path is simplified (OMPL PathSimplifier, shortcutting and vertex
-reduction), one pass each.
+The state space is the robot's 6 joints within its limits; motions are validated every
+`resolution` [rad] of joint-space (Euclidean) distance: the states of OMPL's discrete motion
+validator, in bisection order, in one batched call per motion (`SegmentMotionValidator`,
+RRTConnect) or one callback per state (OMPL's validator, the other planners). Before
+sampling, the straight segment start-goal (then the two through `via`) is checked at the same
+resolution (`try_direct`); a found path is simplified (OMPL PathSimplifier: vertex reduction,
+rope shortcutting, vertex reduction), one pass each.
 """
 
 from __future__ import annotations

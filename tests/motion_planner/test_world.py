@@ -148,3 +148,19 @@ def test_world_key_changes_with_world_not_with_moving_robot(home: CellState, cub
     assert moved.world_key("ur_left") != home.world_key("ur_left")
     with_part = home.model_copy(update={"parts": [PartState(id="c", mesh=cube_mesh)]})
     assert with_part.world_key("ur_right") != home.world_key("ur_right")
+
+
+def test_coal_check_leaves_openmp_thread_count_alone(planner: MotionPlanner, home: CellState) -> None:
+    """pinocchio's batch collision sets OpenMP's process-wide thread count; ours restores it."""
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("gomp")
+    if name is None:
+        pytest.skip("libgomp not found: nothing to restore")
+    gomp = ctypes.CDLL(name)
+    gomp.omp_set_num_threads(3)
+    world = planner.world(home, "ur_right")
+    world.is_valid(np.asarray(home.robots["ur_right"]))
+    world.states_valid(np.tile(np.asarray(home.robots["ur_right"]), (4, 1)))
+    assert gomp.omp_get_max_threads() == 3
