@@ -77,18 +77,27 @@ def ramp(q0: np.ndarray, delta: float, duration: float, n: int = 50) -> dict[str
     return {"times": t.tolist(), "positions": [(q0 + delta * (ti / duration)).tolist() for ti in t]}
 
 
+def wait_moving(backend: UrBackend, q0: dict[str, np.ndarray], robots: tuple[str, ...], timeout: float = 5.0) -> None:
+    """Wait until every robot in `robots` has left `q0` by more than 0.02 rad."""
+    deadline = time.monotonic() + timeout
+    while any(float(np.max(np.abs(backend.arms[r].joints() - q0[r]))) <= 0.02 for r in robots):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"{robots} did not start moving within {timeout} s")
+        time.sleep(0.005)
+
+
 def test_two_arms_move_at_the_same_time(backend: UrBackend) -> None:
     call = Calls(backend)
     q0 = {r: a.joints() for r, a in backend.arms.items()}
     ids = {r: call.start("execute_trajectory", robot=r, trajectory=ramp(q0[r], 0.2 if r == "ur_left" else -0.2, 1.2))
            for r in q0}
-    time.sleep(0.6)
+    wait_moving(backend, q0, ("ur_left", "ur_right"))
     mid = {r: a.joints() for r, a in backend.arms.items()}
     done = [backend.wait_next(), backend.wait_next()]
     assert {c.call_id for c in done} == set(ids.values()) and all(c.error is None for c in done)
     for r, sign in (("ur_left", 1), ("ur_right", -1)):
         moved = sign * (mid[r] - q0[r])
-        assert np.all((moved > 0.03) & (moved < 0.17)), (r, moved)  # both arms were half-way at once
+        assert np.all((moved > 0.02) & (moved < 0.18)), (r, moved)  # both on the way at the same moment
     recs = {c.id: c for c in backend.calls}
     a, b = recs[ids["ur_left"]], recs[ids["ur_right"]]
     assert a.end is not None and b.end is not None
@@ -103,7 +112,7 @@ def test_cancel_stops_the_arm(backend: UrBackend) -> None:
     call = Calls(backend)
     q0 = backend.arms["ur_left"].joints()
     cid = call.start("execute_trajectory", robot="ur_left", trajectory=ramp(q0, 0.5, 3.0))
-    time.sleep(0.5)
+    wait_moving(backend, {"ur_left": q0}, ("ur_left",))
     backend.cancel(cid)
     with pytest.raises(RuntimeError, match="no call is running"):
         backend.wait_next()
@@ -112,7 +121,7 @@ def test_cancel_stops_the_arm(backend: UrBackend) -> None:
     time.sleep(0.3)
     q2 = backend.arms["ur_left"].joints()
     np.testing.assert_allclose(q1, q2, atol=1e-9)  # stopped
-    assert 0.02 < float(q1[0] - q0[0]) < 0.3  # part of the way
+    assert 0.02 < float(q1[0] - q0[0]) < 0.4  # part of the way (0.5 rad in 3 s, cancelled soon after it began)
     # the next call on that arm runs normally and the cancelled one is never returned
     call("execute_trajectory", robot="ur_left", trajectory=ramp(q2, -0.05, 0.2, 5))
     np.testing.assert_allclose(backend.arms["ur_left"].joints(), q2 - 0.05, atol=0.01)

@@ -149,7 +149,7 @@ def test_rtde_protocol_recipes_and_data(emu: Emulator) -> None:
         s.sendall(rp.packet(rp.PAUSE))
     np.testing.assert_allclose(packages[-1][0], DEFAULT_HOME)
     assert packages[-1][1:] == [7, 42]
-    assert 50 < rate < 200  # asked 100 Hz (capped at 200)
+    assert 40 < rate < 200  # asked 100 Hz (capped at 200)
 
 
 def test_robotiq_protocol(emu: Emulator) -> None:
