@@ -94,6 +94,29 @@ class ReportsParts(Protocol):
         """Current pose of each part instance in the cell frame [m]."""
 
 
+class StateMismatch(ValueError):
+    """A saved state that does not fit this backend (another cell, another backend kind,
+    a malformed state); the message says what differs."""
+
+
+@runtime_checkable
+class SavesState(Protocol):
+    """Optional: backends whose world can be saved and restored, so that `plvm --resume`
+    starts from where the journal left it (`vm.journal`).
+
+    `save_state()` is called when a step completes (between calls, never while the backend
+    is inside `start` or `wait_next`) and must not change the backend; `restore_state` is
+    called once, on a fresh backend, before the run starts, and continues the backend's
+    clock (`now()`) from the saved time."""
+
+    def save_state(self) -> dict[str, Any]:
+        """The backend's world now, as a compact JSON-serialisable dict."""
+
+    def restore_state(self, state: dict[str, Any]) -> None:
+        """Put the world back as `save_state` saved it; raises `StateMismatch` if `state`
+        does not fit this backend (checked before anything changes)."""
+
+
 @dataclass
 class CallRecord:
     """What `NullBackend` logs per call; `end` is None while running."""

@@ -6,7 +6,8 @@
 
 Exit codes: 0 the program completed, 1 it failed at run time (a step failed) or was
 stopped in the debugger, 2 bad input (unreadable file, PL syntax or check error, unknown
-backend, a journal that is unreadable or made from another program). Bad input never gives
+backend, a journal that is unreadable, made from another program, or whose saved backend
+state does not fit the backend). Bad input never gives
 a Python traceback: one message `file:line:col: message`, the source line and a caret.
 """
 
@@ -149,6 +150,12 @@ def main(argv: list[str] | None = None) -> int:
     except (OSError, ValueError) as e:
         print(f"plvm: backend '{args.backend}' could not start: {e}", file=sys.stderr)
         return 2
+    if journal is not None:
+        try:  # the backend's state goes with each completed step; a resume restores the last one
+            journal.attach(backend)
+        except JournalError as e:
+            print(f"plvm: {e}", file=sys.stderr)
+            return 2
     if args.repl:
         from vm.repl import run_repl
         result = run_repl(unit, backend, hooks=journal, max_instructions=args.max_instructions,

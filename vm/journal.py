@@ -8,7 +8,9 @@ a valid prefix):
 * one line per step event: `{"event": "begin" | "completed" | "failed" | "cancelled" |
   "skipped", "step": "op1 unload A", "span": "p.pl:5:5", "occurrence": 0, "branch": "",
   "time": 0.0, "wall": 1765682000.1, "error": null}` with `time` the backend time [s]
-  and `wall` the Unix time [s];
+  and `wall` the Unix time [s]; a `completed` line also has `"state": {…}` when the
+  backend implements `vm.backend.SavesState` (`Journal.attach`): its world at that
+  instant;
 * `{"event": "end", "status": "completed" | "failed" | "stopped", "time": …, "wall": …}`
   closes a run that ended (no such line after a crash).
 
@@ -25,7 +27,8 @@ itself is refused up front: a completed step is only skipped if its body (lexica
 assigns no binding declared outside it, has no `return` and no `break`/`continue` of a
 loop outside it, and calls no proc that (transitively) assigns a global (`vm.skippable`).
 The world the steps changed (robots, parts, the database) is assumed to be where the
-journal left it.
+journal left it; a backend that saves its state is restored, before the run starts, to the
+state saved with the last `completed` line that carries one (`Journal.attach`).
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from pl_lang.loader import Unit
+from vm.backend import SavesState, StateMismatch
 from vm.hooks import Action, Hooks, StepEvent
 from vm.skippable import span_label, unskippable_steps
 
@@ -76,12 +80,30 @@ def program_hash(unit: Unit) -> str:
     return h.hexdigest()
 
 
+@dataclass(frozen=True)
+class SavedState:
+    """The backend state saved with a `completed` line: the journal's `line` number, the
+    `step` name and the `state` dict (`vm.backend.SavesState`)."""
+
+    line: int
+    step: str
+    state: dict[str, Any]
+
+
 # -- reading --------------------------------------------------------------------------
 def read_journal(path: Path, digest: str) -> tuple[dict[StepKey, str], int]:
     """The keys of steps `path` records as completed (or skipped) → the step name, and the
     length [bytes] of its valid prefix (an unterminated last line is a crash's fragment).
 
     Raises `JournalError` if the file is unreadable, malformed or from another program."""
+    done, valid, _ = scan_journal(path, digest)
+    return done, valid
+
+
+def scan_journal(path: Path, digest: str) -> tuple[dict[StepKey, str], int, SavedState | None]:
+    """`read_journal`, plus the backend state saved with the last `completed` line (in file
+    order) that carries one (None if no line does)."""
+    saved: SavedState | None = None
     try:
         data = path.read_bytes()
     except OSError as e:
@@ -105,12 +127,16 @@ def read_journal(path: Path, digest: str) -> tuple[dict[StepKey, str], int]:
                                        f"this program {digest[:12]}…); run without --resume")
             elif event in ("completed", "skipped"):
                 done[StepKey(obj["step"], obj["span"], obj["branch"], obj["occurrence"])] = obj["step"]
+                if event == "completed" and "state" in obj:
+                    if not isinstance(obj["state"], dict):
+                        raise ValueError("'state' must be an object")
+                    saved = SavedState(no, str(obj["step"]), obj["state"])
         except (ValueError, KeyError, TypeError) as e:
             raise JournalError(str(path), no, f"not a plvm journal line: {e}") from None
         valid += len(raw) + 1
     if valid == 0:
         raise JournalError(str(path), 0, "empty journal (no 'run' header)")
-    return done, valid
+    return done, valid, saved
 
 
 # -- writing --------------------------------------------------------------------------
@@ -121,10 +147,15 @@ class Journal(Hooks):
     hooks through `HookChain`), and call `close` when the run ends."""
 
     def __init__(self, stream: IO[str], completed: dict[StepKey, str] | None = None,
-                 clock: Callable[[], float] = time.time) -> None:
+                 clock: Callable[[], float] = time.time, saved: SavedState | None = None,
+                 path: str = "journal") -> None:
         self.stream = stream
         self.completed = completed or {}
         self.clock = clock
+        self.saved = saved
+        """The state to restore on resume (the last saved one), given to `attach`."""
+        self.path = path
+        self.backend: SavesState | None = None
         self.skipped: list[StepKey] = []
         self._keys: dict[int, StepKey] = {}
         self._seen: dict[tuple[str, str, str], int] = {}
@@ -136,7 +167,7 @@ class Journal(Hooks):
             stream = path.open("w", encoding="utf-8")
         except OSError as e:
             raise JournalError(str(path), 0, f"cannot write journal: {e.strerror or e}") from None
-        j = cls(stream)
+        j = cls(stream, path=str(path))
         j._write({"event": "run", "journal": JOURNAL_VERSION, "program": program,
                   "sha256": program_hash(unit), "resume": False, "wall": j.clock()})
         return j
@@ -148,7 +179,7 @@ class Journal(Hooks):
         Raises `JournalError` if it belongs to another program or a completed step
         cannot be skipped (`unskippable_steps`)."""
         digest = program_hash(unit)
-        done, valid = read_journal(path, digest)
+        done, valid, saved = scan_journal(path, digest)
         bad = unskippable_steps(unit)
         for key in done:
             if key.span in bad:
@@ -160,10 +191,27 @@ class Journal(Hooks):
             stream.seek(valid)
         except OSError as e:
             raise JournalError(str(path), 0, f"cannot write journal: {e.strerror or e}") from None
-        j = cls(stream, done)
+        j = cls(stream, done, saved=saved, path=str(path))
         j._write({"event": "run", "journal": JOURNAL_VERSION, "program": program, "sha256": digest,
                   "resume": True, "wall": j.clock()})
         return j
+
+    def attach(self, backend: object) -> None:
+        """Use `backend`'s state: if it implements `SavesState`, every `completed` line
+        carries `save_state()`, and on resume the state saved with the journal's last
+        completed step is restored into it now (call before the run starts). A backend
+        without `SavesState` is left alone (saved states are then ignored).
+
+        Raises `JournalError` (at the line of that step) if the state does not fit it."""
+        if not isinstance(backend, SavesState):
+            return
+        self.backend = backend
+        if self.saved is not None:
+            try:
+                backend.restore_state(self.saved.state)
+            except StateMismatch as e:
+                raise JournalError(self.path, self.saved.line, f"cannot resume: the state saved with step "
+                                   f"'{self.saved.step}' does not fit the backend: {e}") from None
 
     def _write(self, obj: dict[str, Any]) -> None:
         self.stream.write(json.dumps(obj) + "\n")
@@ -185,8 +233,11 @@ class Journal(Hooks):
         key = self._keys.get(event.seq)
         if key is None:  # a Machine without skip_step calls (cannot happen with this VM)
             key = StepKey(event.name, span_label(event.span) if event.span else "?", event.branch, -1)
-        self._write({"event": event.kind, "step": key.name, "span": key.span, "occurrence": key.occurrence,
-                     "branch": key.branch, "time": event.time, "wall": self.clock(), "error": event.error})
+        line = {"event": event.kind, "step": key.name, "span": key.span, "occurrence": key.occurrence,
+                "branch": key.branch, "time": event.time, "wall": self.clock(), "error": event.error}
+        if event.kind == "completed" and self.backend is not None:
+            line["state"] = self.backend.save_state()
+        self._write(line)
         return Action.CONTINUE
 
     def close(self, status: str, backend_time: float) -> None:

@@ -26,7 +26,10 @@ from abilities.sim.scene import CellScene, SceneOptions, build_scene
 from abilities.sim.services import MotionCollision, SimError, SimOptions, SimServices
 from fcm.errors import FCMError
 from fcm.pose import Pose
-from vm.backend import AbilityCall, CallRecord, Completion
+from vm.backend import AbilityCall, CallRecord, Completion, StateMismatch
+
+SIM_STATE_VERSION = 1
+"""Version of the dict `SimBackend.save_state` returns."""
 
 LOG_LIST_LIMIT = 8
 """Lists longer than this (trajectories) are summarised in the call log."""
@@ -136,6 +139,39 @@ class SimBackend:
         """Pose of every part in the cell now [m] (for `plvm --report`)."""
         return self.services.twin.part_poses(self._now)
 
+    def save_state(self) -> dict[str, Any]:
+        """The twin now (`TwinState.save`: joints, parts, screws, moving times; a running
+        motion where the robot is now), the clock `time` [s] and the database, tagged
+        `"backend": "sim"` with the cell's and the design's names (`vm.backend.SavesState`)."""
+        return {"backend": "sim", "version": SIM_STATE_VERSION, "cell": self.ctx.cell.name,
+                "design": self.ctx.design.name, "time": self._now, **self.services.twin.save(self._now),
+                "db": _encode(self.services.db)}
+
+    def restore_state(self, state: dict[str, Any]) -> None:
+        """Put the twin, the clock and the database back as `save_state` saved them; call on
+        a backend with no call running. Raises `vm.backend.StateMismatch` if the state is
+        not a sim state or names robots, parts, tools, jigs or fasteners this cell and
+        design do not have (the robot ids must be the same)."""
+        if state.get("backend") != "sim" or state.get("version") != SIM_STATE_VERSION:
+            raise StateMismatch(f"not a sim backend state (backend {state.get('backend')!r}, "
+                                f"version {state.get('version')!r}; expected 'sim', {SIM_STATE_VERSION})")
+        where = f"saved on cell '{state.get('cell')}' with design '{state.get('design')}'"
+        time = state.get("time")
+        if isinstance(time, bool) or not isinstance(time, int | float) or not time >= 0.0:
+            raise StateMismatch(f"{where}: 'time' must be a number of seconds >= 0, got {time!r}")
+        if self._heap:
+            raise StateMismatch("the backend has calls running")
+        d = self.ctx.design
+        try:
+            db = _decode(state.get("db", {}))
+            if not isinstance(db, dict):
+                raise StateMismatch(f"'db' must be an object, got {type(db).__name__}")
+            self.services.twin.restore(state, {p.id for p in d.parts}, {f.id for f in d.fasteners})
+        except (StateMismatch, ValueError) as e:
+            raise StateMismatch(f"{where}: {e}") from None
+        self.services.db = db
+        self._now = float(time)
+
     # -- the simulator service -----------------------------------------------------------
     @property
     def scene(self) -> CellScene:
@@ -168,6 +204,29 @@ class SimBackend:
 
         render_png(self.scene, str(args["path"]), *self.render_size)
         return None, 0.0
+
+
+def _encode(v: Any) -> Any:
+    """A PL value as JSON: poses as `{"$pose": [x, y, z, qw, qx, qy, qz]}`."""
+    if isinstance(v, Pose):
+        return {"$pose": [*map(float, v.position), *map(float, v.quaternion)]}
+    if isinstance(v, list | tuple):
+        return [_encode(x) for x in v]
+    if isinstance(v, dict):
+        return {str(k): _encode(x) for k, x in v.items()}
+    if v is None or isinstance(v, bool | int | float | str):
+        return v
+    return str(v)
+
+
+def _decode(v: Any) -> Any:
+    if isinstance(v, dict):
+        if set(v) == {"$pose"} and isinstance(v["$pose"], list) and len(v["$pose"]) == 7:
+            return Pose(position=tuple(v["$pose"][:3]), quaternion=tuple(v["$pose"][3:]))
+        return {k: _decode(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_decode(x) for x in v]
+    return v
 
 
 def create_backend(options: Mapping[str, str]) -> SimBackend:

@@ -10,7 +10,9 @@ to 1e-9 m.
 
 from __future__ import annotations
 
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -18,6 +20,7 @@ from abilities.motion_planner.kinematics import RobotKinematics
 from abilities.sim.context import UnknownName
 from fcm.cell import Cell
 from fcm.pose import Pose
+from vm.backend import StateMismatch
 
 
 @dataclass
@@ -145,3 +148,79 @@ class TwinState:
 
     def part_poses(self, t: float) -> dict[str, Pose]:
         return {pid: self.part_pose(pid, t) for pid in self.parts}
+
+    # -- saving and restoring (plvm --resume) --------------------------------------------
+    def save(self, t: float) -> dict[str, Any]:
+        """The twin at time `t` as a compact JSON-serialisable dict (no trajectories):
+        `robots` (id → `joints` [rad] and `moving_time` [s]; a running motion is saved
+        where the robot is at `t`, as if stopped there, its moving time counted up to `t`),
+        `parts` (id → `pose` [x, y, z, qw, qx, qy, qz] [m], `jig`, and when attached
+        `robot`, `tool`, `offset`), `screws` (fastener id → pose) and `screw_on_bit`
+        (screwdriver id → screw model). Does not change the twin."""
+        robots: dict[str, Any] = {}
+        for r in self.rest:
+            m = self.motion.get(r)
+            q = self.rest[r] if m is None else m.at(t)
+            moved = self.moving_time[r] - (max(0.0, m.end - t) if m is not None else 0.0)
+            robots[r] = {"joints": [float(x) for x in q], "moving_time": moved}
+        parts: dict[str, Any] = {}
+        for p in self.parts.values():
+            d: dict[str, Any] = {"pose": _flat(p.pose), "jig": p.jig}
+            if p.robot is not None:
+                d.update(robot=p.robot, tool=p.tool, offset=_flat(p.offset))
+            parts[p.id] = d
+        return {"robots": robots, "parts": parts, "screws": {f: _flat(q) for f, q in self.screws.items()},
+                "screw_on_bit": dict(self.screw_on_bit)}
+
+    def restore(self, state: Mapping[str, Any], part_ids: Collection[str], fastener_ids: Collection[str]) -> None:
+        """Replace the twin by `state` (from `save`); robots stand still at their saved joints.
+
+        Raises `StateMismatch` before changing anything if `state` is malformed or does not
+        fit this cell (robot ids differ; a tool, jig or robot it names is not in the cell) or
+        the design (`part_ids`, `fastener_ids`)."""
+        try:
+            robots = {str(r): (np.asarray(v["joints"], dtype=float), float(v["moving_time"]))
+                      for r, v in state["robots"].items()}
+            parts = {str(pid): PartInstance(str(pid), _pose(v["pose"]), v.get("jig"), v.get("robot"), v.get("tool"),
+                                            _pose(v["offset"]) if v.get("robot") is not None else Pose())
+                     for pid, v in state["parts"].items()}
+            screws = {str(f): _pose(q) for f, q in state["screws"].items()}
+            bits = {str(k): str(v) for k, v in state["screw_on_bit"].items()}
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
+            raise StateMismatch(f"malformed sim state ({type(e).__name__}: {e})") from None
+        cell = self.cell
+        if set(robots) != set(self.rest):
+            raise StateMismatch(f"robots differ: saved {', '.join(sorted(robots)) or 'none'}; "
+                                f"cell '{cell.name}' has {', '.join(sorted(self.rest))}")
+        for r, (q, _) in robots.items():
+            if q.shape != (6,) or not np.all(np.isfinite(q)):
+                raise StateMismatch(f"robot '{r}': joints must be 6 finite numbers [rad], got shape {list(q.shape)}")
+        tools, jigs = {t.id for t in cell.tools}, {j.id for j in cell.jigs}
+        for p in parts.values():
+            if p.id not in part_ids:
+                raise StateMismatch(f"part '{p.id}' is not in the design (parts: {', '.join(sorted(part_ids))})")
+            if p.jig is not None and p.jig not in jigs:
+                raise StateMismatch(f"part '{p.id}': jig '{p.jig}' is not in cell '{cell.name}'")
+            if p.robot is not None and (p.robot not in robots or p.tool not in tools):
+                raise StateMismatch(f"part '{p.id}': attached to robot '{p.robot}' by tool '{p.tool}', "
+                                    f"not both in cell '{cell.name}'")
+        for f in screws:
+            if f not in fastener_ids:
+                raise StateMismatch(f"screw of fastener '{f}': the fastener is not in the design")
+        for tool in bits:
+            if tool not in tools:
+                raise StateMismatch(f"screw on the bit of '{tool}': the tool is not in cell '{cell.name}'")
+        self.rest = {r: q for r, (q, _) in robots.items()}
+        self.moving_time = {r: m for r, (_, m) in robots.items()}
+        self.motion = {}
+        self.parts, self.screws, self.screw_on_bit = parts, screws, bits
+
+
+def _flat(p: Pose) -> list[float]:
+    return [*map(float, p.position), *map(float, p.quaternion)]
+
+
+def _pose(v: Any) -> Pose:
+    if not isinstance(v, list) or len(v) != 7:
+        raise ValueError(f"a pose must be [x, y, z, qw, qx, qy, qz], got {v!r}")
+    return Pose(position=tuple(v[:3]), quaternion=tuple(v[3:]))
