@@ -9,7 +9,8 @@ Each join `moving -> base` gives, chained by dependencies:
   moving a sub-assy:  transfer (from the jig it was built on onto the base), with a gripper
                       serving the sub-assembly model ('A+B') or its anchor part's model
   per fastener:       pick_screw (screwdriver at a feeder for the screw model and the
-                      screwdriver's holder type) -> fasten (at the hole pose)
+                      screwdriver's holder type) -> fasten (at the hole pose); with an
+                      `access` checker, the hole must be open with the join's parts present
 and every part is first unloaded into an input jig holding its model.
 
 Resources are not chosen here: each continuous use of one resource instance is a `Slot`
@@ -28,6 +29,7 @@ from fcm.recipe import GripperIO, RecipeBook
 from fcm.sequence import AssemblySequence, Join
 from fcm.tooling import ToolingDatabase
 from planning.errors import PlanningError, PlanningInputError
+from planning.fastener_access import FastenerAccess
 from planning.tooling_db import (
     axis_grasp,
     feeders_for,
@@ -201,11 +203,14 @@ class _Matcher:
 
 
 def match_tools(design: Design, sequence: AssemblySequence, db: ToolingDatabase,
-                recipes: RecipeBook | None = None) -> ToolPlan:
+                recipes: RecipeBook | None = None, access: FastenerAccess | None = None) -> ToolPlan:
     """Operations of one sequence with the tooling models they need.
 
     Raises `ToolMatchError` naming the first operation, the part or fastener and the model
-    that no tooling model serves; `.missing` lists every lacking model.
+    that no tooling model serves; `.missing` lists every lacking model. With `access`, a
+    fastener whose hole is covered by a part present after its join raises
+    `planning.fastener_access.FastenerAccessError` at once (before any lacking tooling:
+    no tooling fixes a covered hole).
     """
     m = _Matcher(design, db, recipes)
     last: dict[str, str] = {}  # node -> id of the op that finished it
@@ -285,6 +290,8 @@ def match_tools(design: Design, sequence: AssemblySequence, db: ToolingDatabase,
                 fa = m.add_op("fasten", [], f.id, [ps.id, finished], join, desc, fastener=f.id)
                 fa.slots["screwdriver"] = ps.slots["screwdriver"]
                 fa.data["torque"] = f.torque
+                if access is not None:
+                    access.require(f, join.parts, fa.title)
                 prev_screw = [fa.id]
                 finished = fa.id
         label = join.label

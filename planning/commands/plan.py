@@ -25,6 +25,7 @@ from fcm.tooling import ToolingDatabase
 from planning.bop import build_bop
 from planning.cell_matching import CellMatchError, check_cell, match_cell, suggest_additions
 from planning.errors import PlanningInputError
+from planning.fastener_access import FastenerAccess, FastenerAccessError
 from planning.kpi import estimate
 from planning.tool_matching import ToolMatchError, check_recipes, match_tools
 from planning.tooling_db import open_tooling
@@ -62,14 +63,18 @@ def infeasible_reason(seq: AssemblySequence) -> str:
 
 
 def evaluate(design: Design, seq: AssemblySequence, cell: Cell, db: ToolingDatabase, recipes: RecipeBook | None,
-             bop_path: Path | None = None) -> Outcome:
-    """Tool matching, cell matching, BOP and KPIs of one sequence."""
+             bop_path: Path | None = None, access: FastenerAccess | None = None) -> Outcome:
+    """Tool matching (with `access`: every screw hole open when driven), cell matching, BOP
+    and KPIs of one sequence."""
     out = Outcome(seq)
     if not seq.feasible or not all(j.feasible for j in seq.joins):
         out.reason = infeasible_reason(seq)
         return out
     try:
-        plan = match_tools(design, seq, db, recipes)
+        plan = match_tools(design, seq, db, recipes, access)
+    except FastenerAccessError as exc:
+        out.reason, out.would_pass_with = exc.reason, exc.would_pass_with
+        return out
     except ToolMatchError as exc:
         out.reason, out.would_pass_with = exc.reason, [m.describe() for m in exc.missing]
         return out
@@ -127,6 +132,9 @@ def register(sub: Any) -> None:
     p.add_argument("--all-bops", type=Path, metavar="DIR",
                    help="also write the BOP of every passing sequence to DIR/bop_<notation>.json "
                         "(to simulate each and choose by measured KPIs)")
+    p.add_argument("--fastener-access", action="store_true",
+                   help="fail a sequence whose screw hole is covered by a part when the screw is driven "
+                        "(docs/matching.md; off by default: design_v1's B-C holes face A)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -165,7 +173,8 @@ def run(args: argparse.Namespace) -> int:
             raise PlanningInputError(str(args.design), f"--sequence: no sequence '{args.sequence}'; sequences are: "
                                                        f"{', '.join(s.notation for s in sequences)}")
         sequences = chosen
-    outcomes = [evaluate(design, s, cell, db, recipes, args.out) for s in sequences]
+    access = FastenerAccess(design) if args.fastener_access else None
+    outcomes = [evaluate(design, s, cell, db, recipes, args.out, access) for s in sequences]
     best = choose(outcomes, args.kpi)
     if best is not None and best.bop is not None:
         write_atomic(args.out, best.bop.model_dump_json(indent=2) + "\n")
