@@ -12,7 +12,7 @@ from typing import Any
 import pytest
 
 from pl_lang.loader import load_source
-from vm.backend import AbilityCall, NullBackend
+from vm.backend import AbilityCall, NullBackend, StateMismatch
 from vm.backends import BACKENDS
 from vm.cli import main as plvm_main
 from vm.journal import Journal, StepKey, read_journal
@@ -314,3 +314,97 @@ def test_a_killed_process_leaves_a_journal_that_resumes(tmp_path: Path, backends
         ("begin", "s1"), ("completed", "s1"), ("begin", "s2"), ("completed", "s2"), ("begin", "s3")]
     assert run(prog, "--resume", str(journal), "--backend-option", "ok=ok") == 0
     assert [c.name for c in backends[0].calls] == ["db_get"]
+
+
+class Counting(Flaky):
+    """A flaky backend that saves its state: the number of calls made so far and the clock."""
+
+    def __init__(self, options: Mapping[str, str]) -> None:
+        super().__init__(options)
+        self.count = 0
+        self.restored: dict[str, Any] | None = None
+
+    def start(self, call: AbilityCall) -> None:
+        self.count += 1
+        super().start(call)
+
+    def save_state(self) -> dict[str, Any]:
+        return {"count": self.count, "time": self._now}
+
+    def restore_state(self, state: dict[str, Any]) -> None:
+        if not isinstance(state.get("count"), int):
+            raise StateMismatch(f"no call count in {sorted(state)}")
+        self.restored = state
+        self.count, self._now = state["count"], float(state["time"])
+
+
+@pytest.fixture
+def counting(monkeypatch: pytest.MonkeyPatch) -> list[Counting]:
+    made: list[Counting] = []
+
+    def factory(options: Mapping[str, str]) -> Counting:
+        made.append(Counting(options))
+        return made[-1]
+
+    monkeypatch.setitem(BACKENDS, "counting", factory)
+    return made
+
+
+def test_saved_state_goes_with_completed_steps_and_the_last_is_restored(
+        tmp_path: Path, counting: list[Counting], capsys: pytest.CaptureFixture[str]) -> None:
+    prog = write(tmp_path, THREE)
+    journal, report = tmp_path / "run.jsonl", tmp_path / "report.json"
+    assert plvm_main([str(prog), "--backend", "counting", "--journal", str(journal)]) == 1
+    first = lines(journal)
+    assert [e.get("state") for e in first if e["event"] == "completed"] == [
+        {"count": 1, "time": 1.0}, {"count": 2, "time": 2.0}]
+    assert all("state" not in e for e in first if e["event"] != "completed")
+    assert plvm_main([str(prog), "--backend", "counting", "--resume", str(journal), "--backend-option", "ok=ok",
+                      "--report", str(report)]) == 0
+    assert counting[1].restored == {"count": 2, "time": 2.0}
+    steps = json.loads(report.read_text())["steps"]
+    assert [(s["name"], s["status"], s["start"]) for s in steps] == [
+        ("s1", "skipped", 2.0), ("s2", "skipped", 2.0), ("s3", "completed", 2.0), ("s4", "completed", 2.0)]
+    resumed = lines(journal)[len(first):]
+    # the resumed run's completed steps carry the state continued from the restored one
+    # (s3 makes one call, taking 0 s; s4 makes none)
+    assert [e["state"] for e in resumed if e["event"] == "completed"] == [{"count": 3, "time": 2.0}] * 2
+    # a third run restores the state of the last completed line in the file
+    assert plvm_main([str(prog), "--backend", "counting", "--resume", str(journal)]) == 0
+    assert counting[2].restored == {"count": 3, "time": 2.0} and counting[2].count == 3  # s1..s4 skipped
+
+
+def test_a_backend_without_saved_state_resumes_as_before(
+        tmp_path: Path, backends: list[Flaky], counting: list[Counting]) -> None:
+    prog = write(tmp_path, THREE)
+    plain, stateful = tmp_path / "plain.jsonl", tmp_path / "stateful.jsonl"
+    assert run(prog, "--journal", str(plain)) == 1
+    assert all("state" not in e for e in lines(plain))
+    assert plvm_main([str(prog), "--backend", "counting", "--journal", str(stateful)]) == 1
+    # a journal without states: a state-saving backend starts fresh; a journal with them:
+    # the null backend ignores them; both skip s1 and s2
+    assert plvm_main([str(prog), "--backend", "counting", "--resume", str(plain), "--backend-option", "ok=ok"]) == 0
+    assert counting[1].restored is None and counting[1].count == 1  # fresh: only s3's db_get
+    assert run(prog, "--resume", str(stateful), "--backend-option", "ok=ok") == 0
+    assert [c.name for c in backends[-1].calls] == ["db_get"]
+
+
+def test_a_state_that_does_not_fit_or_is_malformed_exits_2(
+        tmp_path: Path, counting: list[Counting], capsys: pytest.CaptureFixture[str]) -> None:
+    prog = write(tmp_path, THREE)
+    journal = tmp_path / "run.jsonl"
+    assert plvm_main([str(prog), "--backend", "counting", "--journal", str(journal)]) == 1
+    objs = lines(journal)
+    objs[4]["state"] = {"robots": {}}  # the second completed line
+    journal.write_text("".join(json.dumps(o) + "\n" for o in objs))
+    capsys.readouterr()
+    assert plvm_main([str(prog), "--backend", "counting", "--resume", str(journal)]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"plvm: {journal}:5: cannot resume: the state saved with step 's2' does not fit the backend: "
+                   "no call count in ['robots']\n")
+    objs[4]["state"] = [1, 2]
+    journal.write_text("".join(json.dumps(o) + "\n" for o in objs))
+    assert plvm_main([str(prog), "--backend", "counting", "--resume", str(journal)]) == 2
+    err = capsys.readouterr().err
+    assert "5: not a plvm journal line: 'state' must be an object" in err and err.count("\n") == 1
+    assert len(counting) == 2  # the malformed journal was refused before a backend started

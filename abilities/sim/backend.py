@@ -24,6 +24,7 @@ from abilities.registry import REGISTRY, AbilityRegistry
 from abilities.sim.context import SimContext, SimSetupError, load_context
 from abilities.sim.scene import CellScene, SceneOptions, build_scene
 from abilities.sim.services import MotionCollision, SimError, SimOptions, SimServices
+from abilities.sim.twin import pose_from_list
 from fcm.errors import FCMError
 from fcm.pose import Pose
 from vm.backend import AbilityCall, CallRecord, Completion, StateMismatch
@@ -222,7 +223,7 @@ def _encode(v: Any) -> Any:
 def _decode(v: Any) -> Any:
     if isinstance(v, dict):
         if set(v) == {"$pose"} and isinstance(v["$pose"], list) and len(v["$pose"]) == 7:
-            return Pose(position=tuple(v["$pose"][:3]), quaternion=tuple(v["$pose"][3:]))
+            return pose_from_list(v["$pose"])
         return {k: _decode(x) for k, x in v.items()}
     if isinstance(v, list):
         return [_decode(x) for x in v]

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from pydantic import ValidationError
 
 from abilities.motion_planner.kinematics import RobotKinematics
 from abilities.sim.context import UnknownName
@@ -181,10 +182,10 @@ class TwinState:
         try:
             robots = {str(r): (np.asarray(v["joints"], dtype=float), float(v["moving_time"]))
                       for r, v in state["robots"].items()}
-            parts = {str(pid): PartInstance(str(pid), _pose(v["pose"]), v.get("jig"), v.get("robot"), v.get("tool"),
-                                            _pose(v["offset"]) if v.get("robot") is not None else Pose())
+            parts = {str(pid): PartInstance(str(pid), pose_from_list(v["pose"]), v.get("jig"), v.get("robot"), v.get("tool"),
+                                            pose_from_list(v["offset"]) if v.get("robot") is not None else Pose())
                      for pid, v in state["parts"].items()}
-            screws = {str(f): _pose(q) for f, q in state["screws"].items()}
+            screws = {str(f): pose_from_list(q) for f, q in state["screws"].items()}
             bits = {str(k): str(v) for k, v in state["screw_on_bit"].items()}
         except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise StateMismatch(f"malformed sim state ({type(e).__name__}: {e})") from None
@@ -220,7 +221,12 @@ def _flat(p: Pose) -> list[float]:
     return [*map(float, p.position), *map(float, p.quaternion)]
 
 
-def _pose(v: Any) -> Pose:
+def pose_from_list(v: Any) -> Pose:
+    """`[x, y, z, qw, qx, qy, qz]` (as `save` writes it) as a Pose; raises a one-line
+    ValueError if it is not one."""
     if not isinstance(v, list) or len(v) != 7:
         raise ValueError(f"a pose must be [x, y, z, qw, qx, qy, qz], got {v!r}")
-    return Pose(position=tuple(v[:3]), quaternion=tuple(v[3:]))
+    try:
+        return Pose(position=tuple(v[:3]), quaternion=tuple(v[3:]))
+    except ValidationError as e:
+        raise ValueError(f"pose {v!r}: " + "; ".join(str(err["msg"]) for err in e.errors())) from None
