@@ -7,7 +7,14 @@
 #   robot, screwdriver: resource ids; fastener: the fastener id.
 import "motion.pl"
 
-operation fasten(robot: str, screwdriver: str, fastener: str, hole_pose: pose, approach_distance: number, torque: number) {
+operation fasten(
+    robot: str,
+    screwdriver: str,
+    fastener: str,
+    hole_pose: pose,
+    approach_distance: number,
+    torque: number,
+) {
     let tcp = hole_pose
     let above = backed_off(tcp, approach_distance)
     move_free(robot, above)

@@ -27,7 +27,11 @@ proc move_joints(robot: str, joints: list) {
 }
 
 proc shifted(target: pose, direction: list, distance: number) -> pose {
-    return translate(x: direction[0] * distance, y: direction[1] * distance, z: direction[2] * distance) * target
+    return translate(
+        x: direction[0] * distance,
+        y: direction[1] * distance,
+        z: direction[2] * distance,
+    ) * target
 }
 
 proc backed_off(tcp: pose, distance: number) -> pose {

@@ -6,7 +6,15 @@
 #   robot, gripper, jig: resource ids; part: the part id.
 import "motion.pl"
 
-operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, grasp: pose, approach_distance: number) {
+operation pick(
+    robot: str,
+    gripper: str,
+    jig: str,
+    part: str,
+    part_pose: pose,
+    grasp: pose,
+    approach_distance: number,
+) {
     let tcp = part_pose * grasp
     let above = backed_off(tcp, approach_distance)
     move_free(robot, above)

@@ -6,7 +6,14 @@
 #   robot, screwdriver, feeder: resource ids.
 import "motion.pl"
 
-operation pick_screw(robot: str, screwdriver: str, feeder: str, screw_model: str, feeder_pose: pose, approach_distance: number) {
+operation pick_screw(
+    robot: str,
+    screwdriver: str,
+    feeder: str,
+    screw_model: str,
+    feeder_pose: pose,
+    approach_distance: number,
+) {
     let above = backed_off(feeder_pose, approach_distance)
     move_free(robot, above)
     move_linear(robot, feeder_pose)

@@ -7,7 +7,16 @@
 #   robot, gripper, target_jig: resource ids; part: the part id.
 import "motion.pl"
 
-operation place(robot: str, gripper: str, target_jig: str, part: str, part_pose: pose, grasp: pose, insertion_direction: list, approach_distance: number) {
+operation place(
+    robot: str,
+    gripper: str,
+    target_jig: str,
+    part: str,
+    part_pose: pose,
+    grasp: pose,
+    insertion_direction: list,
+    approach_distance: number,
+) {
     let tcp = part_pose * grasp
     let before = shifted(tcp, insertion_direction, -approach_distance)
     move_free(robot, before)

@@ -7,7 +7,17 @@
 #   robot, gripper, from_jig, target_jig: resource ids; part: the anchor part id.
 import "motion.pl"
 
-operation transfer(robot: str, gripper: str, from_jig: str, target_jig: str, part: str, from_tcp_pose: pose, tcp_pose: pose, insertion_direction: list, approach_distance: number) {
+operation transfer(
+    robot: str,
+    gripper: str,
+    from_jig: str,
+    target_jig: str,
+    part: str,
+    from_tcp_pose: pose,
+    tcp_pose: pose,
+    insertion_direction: list,
+    approach_distance: number,
+) {
     let lift = backed_off(from_tcp_pose, approach_distance)
     move_free(robot, lift)
     move_linear(robot, from_tcp_pose)

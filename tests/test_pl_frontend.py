@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import pytest
 
 from abilities.registry import REGISTRY, Ability, AbilityRegistry, parse_signature
@@ -9,8 +12,11 @@ from pl_lang import ast as A
 from pl_lang.checker import Checker
 from pl_lang.errors import PLCheckError, PLSyntaxError
 from pl_lang.formatter import format_source, scan_comments
+from pl_lang.layout import WIDTH, call_lines
 from pl_lang.loader import load_source
 from pl_lang.parser import parse
+
+GOLDEN = Path(__file__).parent / "compiler" / "golden"
 
 
 def test_every_node_has_a_span_in_its_file() -> None:
@@ -144,3 +150,151 @@ def test_short_repr_abbreviates_long_values_for_logs() -> None:
     assert short_repr({"a": 1, "b": "x"}) == '{a: 1, b: "x"}'
     assert short_repr([[0.5] * 6] * 500, width=40) == "[[0.5, 0.5, 0.5, 0.5, ... 2 more], [0..."
     assert len(short_repr([list(range(100))] * 100)) <= 160
+
+
+# -- the formatter's line breaking ----------------------------------------------------------
+PICK_CALL = ('program "p" {\n    step "op4 pick A" {\n        pick(robot: "ur_right", gripper: "gripper", jig: "jig_a", '
+             'part: "A", part_pose: pose(0.25, 0.3, 0.78, 0, 0, 0), grasp: pose(0, 0, 0.005, 3.14159265359, 0, 0), '
+             'approach_distance: 0.06)\n    }\n}\n')
+
+
+def test_a_long_call_gets_one_argument_per_line_and_nested_calls_that_fit_stay() -> None:
+    out = format_source(PICK_CALL)
+    assert out == (
+        'program "p" {\n'
+        '    step "op4 pick A" {\n'
+        '        pick(\n'
+        '            robot: "ur_right",\n'
+        '            gripper: "gripper",\n'
+        '            jig: "jig_a",\n'
+        '            part: "A",\n'
+        '            part_pose: pose(0.25, 0.3, 0.78, 0, 0, 0),\n'
+        '            grasp: pose(0, 0, 0.005, 3.14159265359, 0, 0),\n'
+        '            approach_distance: 0.06,\n'
+        '        )\n'
+        '    }\n'
+        '}\n'
+    )
+    assert parse(out).items == parse(PICK_CALL).items
+    assert format_source(out) == out
+
+
+def test_the_width_limit_is_inclusive() -> None:
+    def call(n: int) -> str:  # a line of n columns
+        return f'print("{"x" * (n - 9)}")\n'
+
+    assert len(call(WIDTH).rstrip()) == WIDTH
+    assert format_source(call(WIDTH)) == call(WIDTH)
+    assert format_source(call(WIDTH + 1)) == f'print(\n    "{"x" * (WIDTH - 8)}",\n)\n'
+    # the same at an indentation level, where the limit counts the indentation
+    nested = "if true {\n    " + call(WIDTH - 4) + "}\n"
+    assert format_source(nested) == nested
+    assert format_source("if true {\n    " + call(WIDTH - 3) + "}\n").count("\n") == 5
+
+
+def test_a_broken_bracket_rejoins_when_it_fits() -> None:
+    src = "let r = {\n    a: [\n        1,\n        2,\n    ],\n    b: f(\n        3,\n    ),\n}\n"
+    assert format_source(src) == "let r = {a: [1, 2], b: f(3)}\n"
+
+
+def test_long_records_lists_and_headers_break_inside_out() -> None:
+    src = ("proc place(robot: str, gripper: str, target_jig: str, part: str, part_pose: pose, grasp: pose = pose(), "
+           "approach_distance: number = 0.06) -> bool {\n"
+           "    let cfg = {robot: robot, path: [[0.25, 0.3, 0.78], [0.55, 0.3, 0.78], [0.85, 0.3, 0.78]], jigs: [target_jig]}\n"
+           "    return true\n}\n")
+    assert format_source(src) == (
+        "proc place(\n"
+        "    robot: str,\n"
+        "    gripper: str,\n"
+        "    target_jig: str,\n"
+        "    part: str,\n"
+        "    part_pose: pose,\n"
+        "    grasp: pose = pose(),\n"
+        "    approach_distance: number = 0.06,\n"
+        ") -> bool {\n"
+        "    let cfg = {\n"
+        "        robot: robot,\n"
+        "        path: [[0.25, 0.3, 0.78], [0.55, 0.3, 0.78], [0.85, 0.3, 0.78]],\n"
+        "        jigs: [target_jig],\n"
+        "    }\n"
+        "    return true\n"
+        "}\n"
+    )
+
+
+def test_comments_in_brackets_stay_next_to_their_elements() -> None:
+    src = ("let r = foo(a, # after a\n"
+           "    # before the list\n"
+           "    [x, # after x\n"
+           "     y], bar( # after the open bracket\n"
+           "     1)\n"
+           "    # before the close\n"
+           ")  # after the statement\n")
+    out = format_source(src)
+    assert out == (
+        "let r = foo(\n"
+        "    a,  # after a\n"
+        "    # before the list\n"
+        "    [\n"
+        "        x,  # after x\n"
+        "        y,\n"
+        "    ],\n"
+        "    bar(  # after the open bracket\n"
+        "        1,\n"
+        "    ),\n"
+        "    # before the close\n"
+        ")  # after the statement\n"
+    )
+    assert parse(out).items == parse(src).items
+    assert format_source(out) == out
+
+
+def test_header_comments_and_a_short_call_with_a_comment() -> None:
+    src = "proc f(x: int, # the x\n       y: int) {\n}\nf(1, # one\n  2)\n"
+    assert format_source(src) == "proc f(\n    x: int,  # the x\n    y: int,\n) {\n}\n\nf(\n    1,  # one\n    2,\n)\n"
+
+
+def _code_width(text: str) -> int:
+    comments = {c.line: c for c in scan_comments(text)}
+    widest = 0
+    for n, line in enumerate(text.splitlines(), 1):
+        code = line[:line.index(comments[n].text)].rstrip() if n in comments else line
+        widest = max(widest, len(code))
+    return widest
+
+
+def test_every_formatted_program_keeps_its_comments_and_the_width() -> None:
+    cases = [case for p in sorted((Path(__file__).parent / "pl").glob("*/*.pl"))
+             for case in re.split(r"(?m)^---[ \t]*$", p.read_text(encoding="utf-8"))]
+    files = cases + [p.read_text(encoding="utf-8") for p in sorted(GOLDEN.glob("*.pl"))]
+    formatted = 0
+    for text in files:
+        try:
+            out = format_source(text)
+        except PLSyntaxError:
+            continue
+        formatted += 1
+        assert sorted(c.text for c in scan_comments(out)) == sorted(c.text for c in scan_comments(text))
+        assert _code_width(out) <= WIDTH
+        # a comment added at the end of every line, or on a line after every line, is kept too
+        lines = text.split("\n")
+        for variant in ("\n".join(ln + (f"  # t{i}" if ln.strip() and "#" not in ln else "") for i, ln in enumerate(lines)),
+                        "\n".join(f"{ln}\n# o{i}" for i, ln in enumerate(lines))):
+            out = format_source(variant)
+            assert parse(out).items == parse(variant).items
+            assert format_source(out) == out
+            assert sorted(c.text for c in scan_comments(out)) == sorted(c.text for c in scan_comments(variant))
+    assert formatted > 200
+
+
+def test_call_lines_writes_what_the_formatter_prints() -> None:
+    args = ['robot: "ur_right"', "part_pose: pose(0.25, 0.3, 0.78, 0, 0, 0)",
+            "joints: [0.0, -1.570796326795, 1.570796326795, -1.570796326795, -1.570796326795, 0.0]"]
+    for indent in (0, 2, 3):
+        for n in (1, 2, 3):
+            text = "\n".join(call_lines("go_home", args[:n], indent)) + "\n"
+            stmt = "    " * indent + f"go_home({', '.join(args[:n])})\n"
+            wrapped = "if true {\n" * indent + stmt + "".join("    " * i + "}\n" for i in reversed(range(indent)))
+            assert text in format_source(wrapped)
+    assert call_lines("f", [], 1) == ["    f()"]
+    assert call_lines("f", ["x" * 120 + " +"], 0) == ["f(", "    " + "x" * 120 + " +,", ")"]  # not PL: left as it is

@@ -32,7 +32,11 @@ proc move_joints(robot: str, joints: list) {
 }
 
 proc shifted(target: pose, direction: list, distance: number) -> pose {
-    return translate(x: direction[0] * distance, y: direction[1] * distance, z: direction[2] * distance) * target
+    return translate(
+        x: direction[0] * distance,
+        y: direction[1] * distance,
+        z: direction[2] * distance,
+    ) * target
 }
 
 proc backed_off(tcp: pose, distance: number) -> pose {
@@ -52,7 +56,15 @@ operation go_home(robot: str, joints: list) {
 # the recipe's grasp pose relative to the part), approached and left along the tool's own
 # axis by `approach_distance` [m]; the gripper closes on the part in between.
 #   robot, gripper, jig: resource ids; part: the part id.
-operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, grasp: pose, approach_distance: number) {
+operation pick(
+    robot: str,
+    gripper: str,
+    jig: str,
+    part: str,
+    part_pose: pose,
+    grasp: pose,
+    approach_distance: number,
+) {
     let tcp = part_pose * grasp
     let above = backed_off(tcp, approach_distance)
     move_free(robot, above)
@@ -68,7 +80,14 @@ operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, g
 # `feeder_pose` is the TCP pose at the feeder's pick point [m], cell frame; the bit comes in
 # and leaves along the tool axis over `approach_distance` [m].
 #   robot, screwdriver, feeder: resource ids.
-operation pick_screw(robot: str, screwdriver: str, feeder: str, screw_model: str, feeder_pose: pose, approach_distance: number) {
+operation pick_screw(
+    robot: str,
+    screwdriver: str,
+    feeder: str,
+    screw_model: str,
+    feeder_pose: pose,
+    approach_distance: number,
+) {
     let above = backed_off(feeder_pose, approach_distance)
     move_free(robot, above)
     move_linear(robot, feeder_pose)
@@ -84,7 +103,16 @@ operation pick_screw(robot: str, screwdriver: str, feeder: str, screw_model: str
 # over the last `approach_distance` [m]; the gripper opens and the TCP retreats the way it
 # came.
 #   robot, gripper, target_jig: resource ids; part: the part id.
-operation place(robot: str, gripper: str, target_jig: str, part: str, part_pose: pose, grasp: pose, insertion_direction: list, approach_distance: number) {
+operation place(
+    robot: str,
+    gripper: str,
+    target_jig: str,
+    part: str,
+    part_pose: pose,
+    grasp: pose,
+    insertion_direction: list,
+    approach_distance: number,
+) {
     let tcp = part_pose * grasp
     let before = shifted(tcp, insertion_direction, -approach_distance)
     move_free(robot, before)
@@ -118,24 +146,56 @@ program "mixed levels" {
         branch "arm_1" {
             # p1 (pick, level 1): robot arm_1, gripper g1, jig jig_a; after u1
             step "p1 pick A" {
-                pick(robot: "arm_1", gripper: "g1", jig: "jig_a", part: "A", part_pose: pose(0.1, 0.2, 0.3, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.01, 3.14159265359, 0.0, 0.0), approach_distance: 0.05)
+                pick(
+                    robot: "arm_1",
+                    gripper: "g1",
+                    jig: "jig_a",
+                    part: "A",
+                    part_pose: pose(0.1, 0.2, 0.3, 0.0, 0.0, 0.0),
+                    grasp: pose(0.0, 0.0, 0.01, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.05,
+                )
             }
         }
         branch "arm_2" {
             # s1 (pick_screw, level 1): robot arm_2, screwdriver sd, feeder feed; after u1
             step "s1 pick_screw f1" {
-                pick_screw(robot: "arm_2", screwdriver: "sd", feeder: "feed", screw_model: "M5x20", feeder_pose: pose(-0.4, 0.1, 0.5, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
+                pick_screw(
+                    robot: "arm_2",
+                    screwdriver: "sd",
+                    feeder: "feed",
+                    screw_model: "M5x20",
+                    feeder_pose: pose(-0.4, 0.1, 0.5, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.03,
+                )
             }
         }
     }
     # level 2
     # p2 (place, level 2): robot arm_1, gripper g1, target_jig asm; after p1
     step "p2 place A" {
-        place(robot: "arm_1", gripper: "g1", target_jig: "asm", part: "A", part_pose: pose(0.0, 0.0, 0.7, 0.0, 0.0, 1.570796326795), grasp: pose(0.0, 0.0, 0.01, 3.14159265359, 0.0, 0.0), insertion_direction: [0, 0, -1], approach_distance: 0.05)
+        place(
+            robot: "arm_1",
+            gripper: "g1",
+            target_jig: "asm",
+            part: "A",
+            part_pose: pose(0.0, 0.0, 0.7, 0.0, 0.0, 1.570796326795),
+            grasp: pose(0.0, 0.0, 0.01, 3.14159265359, 0.0, 0.0),
+            insertion_direction: [0, 0, -1],
+            approach_distance: 0.05,
+        )
     }
     # p3 (pick, level 2): robot arm_1, gripper g2, jig jig_b; after u2
     step "p3 pick B" {
-        pick(robot: "arm_1", gripper: "g2", jig: "jig_b", part: "B", part_pose: pose(0.3, 0.2, 0.3, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.01, 3.14159265359, 0.0, 0.0), approach_distance: 0.05)
+        pick(
+            robot: "arm_1",
+            gripper: "g2",
+            jig: "jig_b",
+            part: "B",
+            part_pose: pose(0.3, 0.2, 0.3, 0.0, 0.0, 0.0),
+            grasp: pose(0.0, 0.0, 0.01, 3.14159265359, 0.0, 0.0),
+            approach_distance: 0.05,
+        )
     }
     # level 3: arm_1, arm_2 in parallel
     parallel {

@@ -32,7 +32,11 @@ proc move_joints(robot: str, joints: list) {
 }
 
 proc shifted(target: pose, direction: list, distance: number) -> pose {
-    return translate(x: direction[0] * distance, y: direction[1] * distance, z: direction[2] * distance) * target
+    return translate(
+        x: direction[0] * distance,
+        y: direction[1] * distance,
+        z: direction[2] * distance,
+    ) * target
 }
 
 proc backed_off(tcp: pose, distance: number) -> pose {
@@ -47,7 +51,14 @@ proc backed_off(tcp: pose, distance: number) -> pose {
 # tool, into the work) at the hole is the hole pose itself; the bit comes in along the
 # approach axis over `approach_distance` [m], drives up to `torque` [N*m] and retreats.
 #   robot, screwdriver: resource ids; fastener: the fastener id.
-operation fasten(robot: str, screwdriver: str, fastener: str, hole_pose: pose, approach_distance: number, torque: number) {
+operation fasten(
+    robot: str,
+    screwdriver: str,
+    fastener: str,
+    hole_pose: pose,
+    approach_distance: number,
+    torque: number,
+) {
     let tcp = hole_pose
     let above = backed_off(tcp, approach_distance)
     move_free(robot, above)
@@ -69,7 +80,15 @@ operation go_home(robot: str, joints: list) {
 # the recipe's grasp pose relative to the part), approached and left along the tool's own
 # axis by `approach_distance` [m]; the gripper closes on the part in between.
 #   robot, gripper, jig: resource ids; part: the part id.
-operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, grasp: pose, approach_distance: number) {
+operation pick(
+    robot: str,
+    gripper: str,
+    jig: str,
+    part: str,
+    part_pose: pose,
+    grasp: pose,
+    approach_distance: number,
+) {
     let tcp = part_pose * grasp
     let above = backed_off(tcp, approach_distance)
     move_free(robot, above)
@@ -85,7 +104,14 @@ operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, g
 # `feeder_pose` is the TCP pose at the feeder's pick point [m], cell frame; the bit comes in
 # and leaves along the tool axis over `approach_distance` [m].
 #   robot, screwdriver, feeder: resource ids.
-operation pick_screw(robot: str, screwdriver: str, feeder: str, screw_model: str, feeder_pose: pose, approach_distance: number) {
+operation pick_screw(
+    robot: str,
+    screwdriver: str,
+    feeder: str,
+    screw_model: str,
+    feeder_pose: pose,
+    approach_distance: number,
+) {
     let above = backed_off(feeder_pose, approach_distance)
     move_free(robot, above)
     move_linear(robot, feeder_pose)
@@ -101,7 +127,16 @@ operation pick_screw(robot: str, screwdriver: str, feeder: str, screw_model: str
 # over the last `approach_distance` [m]; the gripper opens and the TCP retreats the way it
 # came.
 #   robot, gripper, target_jig: resource ids; part: the part id.
-operation place(robot: str, gripper: str, target_jig: str, part: str, part_pose: pose, grasp: pose, insertion_direction: list, approach_distance: number) {
+operation place(
+    robot: str,
+    gripper: str,
+    target_jig: str,
+    part: str,
+    part_pose: pose,
+    grasp: pose,
+    insertion_direction: list,
+    approach_distance: number,
+) {
     let tcp = part_pose * grasp
     let before = shifted(tcp, insertion_direction, -approach_distance)
     move_free(robot, before)
@@ -139,30 +174,71 @@ program "paper_profiles_v1 ABDC" {
         branch "ur_right" {
             # op4 (pick, level 1): gripper gripper, jig jig_a, robot ur_right; join D; after op1
             step "op4 pick A" {
-                pick(robot: "ur_right", gripper: "gripper", jig: "jig_a", part: "A", part_pose: pose(0.25, 0.3, 0.78, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.005, 3.14159265359, 0.0, 0.0), approach_distance: 0.06)
+                pick(
+                    robot: "ur_right",
+                    gripper: "gripper",
+                    jig: "jig_a",
+                    part: "A",
+                    part_pose: pose(0.25, 0.3, 0.78, 0.0, 0.0, 0.0),
+                    grasp: pose(0.0, 0.0, 0.005, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.06,
+                )
             }
         }
         branch "ur_left" {
             # op9 (pick_screw, level 1): screwdriver screwdriver, feeder feeder_m5, robot ur_left; join D; after op1, op2
             step "op9 pick_screw s_ab1" {
-                pick_screw(robot: "ur_left", screwdriver: "screwdriver", feeder: "feeder_m5", screw_model: "M5x20", feeder_pose: pose(-0.45, 0.3, 0.85, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
+                pick_screw(
+                    robot: "ur_left",
+                    screwdriver: "screwdriver",
+                    feeder: "feeder_m5",
+                    screw_model: "M5x20",
+                    feeder_pose: pose(-0.45, 0.3, 0.85, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.03,
+                )
             }
         }
     }
     # level 2
     # op5 (place, level 2): gripper gripper, target_jig assembly_jig, robot ur_right; join D; after op4
     step "op5 place A" {
-        place(robot: "ur_right", gripper: "gripper", target_jig: "assembly_jig", part: "A", part_pose: pose(0.0, 0.0, 0.78, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.005, 3.14159265359, 0.0, 0.0), insertion_direction: [0.0, 0.0, -1.0], approach_distance: 0.06)
+        place(
+            robot: "ur_right",
+            gripper: "gripper",
+            target_jig: "assembly_jig",
+            part: "A",
+            part_pose: pose(0.0, 0.0, 0.78, 0.0, 0.0, 0.0),
+            grasp: pose(0.0, 0.0, 0.005, 3.14159265359, 0.0, 0.0),
+            insertion_direction: [0.0, 0.0, -1.0],
+            approach_distance: 0.06,
+        )
     }
     # level 3
     # op6 (pick, level 3): gripper gripper, jig jig_b, robot ur_right; join D; after op2, op5
     step "op6 pick B" {
-        pick(robot: "ur_right", gripper: "gripper", jig: "jig_b", part: "B", part_pose: pose(0.55, 0.3, 0.78, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.005, 3.14159265359, 0.0, 0.0), approach_distance: 0.06)
+        pick(
+            robot: "ur_right",
+            gripper: "gripper",
+            jig: "jig_b",
+            part: "B",
+            part_pose: pose(0.55, 0.3, 0.78, 0.0, 0.0, 0.0),
+            grasp: pose(0.0, 0.0, 0.005, 3.14159265359, 0.0, 0.0),
+            approach_distance: 0.06,
+        )
     }
     # level 4
     # op7 (place, level 4): gripper gripper, target_jig assembly_jig, robot ur_right; join D; after op6
     step "op7 place B" {
-        place(robot: "ur_right", gripper: "gripper", target_jig: "assembly_jig", part: "B", part_pose: pose(-0.08, 0.0, 0.82, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.005, 3.14159265359, 0.0, 0.0), insertion_direction: [0.0, 0.0, -1.0], approach_distance: 0.06)
+        place(
+            robot: "ur_right",
+            gripper: "gripper",
+            target_jig: "assembly_jig",
+            part: "B",
+            part_pose: pose(-0.08, 0.0, 0.82, 0.0, 0.0, 0.0),
+            grasp: pose(0.0, 0.0, 0.005, 3.14159265359, 0.0, 0.0),
+            insertion_direction: [0.0, 0.0, -1.0],
+            approach_distance: 0.06,
+        )
     }
     # level 5
     # op8 (go_home, level 5): gripper gripper, robot ur_right; join D; after op7
@@ -172,37 +248,82 @@ program "paper_profiles_v1 ABDC" {
     # level 6
     # op10 (fasten, level 6): screwdriver screwdriver, robot ur_left; join D; after op9, op8
     step "op10 fasten s_ab1" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_ab1", hole_pose: pose(-0.092, -0.012, 0.76, 0.0, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
+        fasten(
+            robot: "ur_left",
+            screwdriver: "screwdriver",
+            fastener: "s_ab1",
+            hole_pose: pose(-0.092, -0.012, 0.76, 0.0, 0.0, 0.0),
+            approach_distance: 0.03,
+            torque: 3.0,
+        )
     }
     # level 7
     # op11 (pick_screw, level 7): screwdriver screwdriver, feeder feeder_m5, robot ur_left; join D; after op10
     step "op11 pick_screw s_ab2" {
-        pick_screw(robot: "ur_left", screwdriver: "screwdriver", feeder: "feeder_m5", screw_model: "M5x20", feeder_pose: pose(-0.45, 0.3, 0.85, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
+        pick_screw(
+            robot: "ur_left",
+            screwdriver: "screwdriver",
+            feeder: "feeder_m5",
+            screw_model: "M5x20",
+            feeder_pose: pose(-0.45, 0.3, 0.85, 3.14159265359, 0.0, 0.0),
+            approach_distance: 0.03,
+        )
     }
     # level 8
     # op12 (fasten, level 8): screwdriver screwdriver, robot ur_left; join D; after op11, op10
     step "op12 fasten s_ab2" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_ab2", hole_pose: pose(-0.068, 0.012, 0.76, 0.0, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
+        fasten(
+            robot: "ur_left",
+            screwdriver: "screwdriver",
+            fastener: "s_ab2",
+            hole_pose: pose(-0.068, 0.012, 0.76, 0.0, 0.0, 0.0),
+            approach_distance: 0.03,
+            torque: 3.0,
+        )
     }
     # level 9: ur_right, ur_left in parallel
     parallel {
         branch "ur_right" {
             # op13 (pick, level 9): gripper gripper, jig jig_c, robot ur_right; join F; after op3, op12
             step "op13 pick C" {
-                pick(robot: "ur_right", gripper: "gripper", jig: "jig_c", part: "C", part_pose: pose(0.25, -0.3, 0.78, 0.0, 0.0, 0.0), grasp: pose(0.04, 0.0, 0.005, 3.14159265359, 0.0, 0.0), approach_distance: 0.06)
+                pick(
+                    robot: "ur_right",
+                    gripper: "gripper",
+                    jig: "jig_c",
+                    part: "C",
+                    part_pose: pose(0.25, -0.3, 0.78, 0.0, 0.0, 0.0),
+                    grasp: pose(0.04, 0.0, 0.005, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.06,
+                )
             }
         }
         branch "ur_left" {
             # op16 (pick_screw, level 9): screwdriver screwdriver, feeder feeder_m5, robot ur_left; join F; after op12, op3
             step "op16 pick_screw s_bc1" {
-                pick_screw(robot: "ur_left", screwdriver: "screwdriver", feeder: "feeder_m5", screw_model: "M5x20", feeder_pose: pose(-0.45, 0.3, 0.85, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
+                pick_screw(
+                    robot: "ur_left",
+                    screwdriver: "screwdriver",
+                    feeder: "feeder_m5",
+                    screw_model: "M5x20",
+                    feeder_pose: pose(-0.45, 0.3, 0.85, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.03,
+                )
             }
         }
     }
     # level 10
     # op14 (place, level 10): gripper gripper, target_jig assembly_jig, robot ur_right; join F; after op13
     step "op14 place C" {
-        place(robot: "ur_right", gripper: "gripper", target_jig: "assembly_jig", part: "C", part_pose: pose(-0.08, 0.0, 0.86, 0.0, 0.0, 1.570796326795), grasp: pose(0.04, 0.0, 0.005, 3.14159265359, 0.0, 0.0), insertion_direction: [0.0, 0.0, -1.0], approach_distance: 0.06)
+        place(
+            robot: "ur_right",
+            gripper: "gripper",
+            target_jig: "assembly_jig",
+            part: "C",
+            part_pose: pose(-0.08, 0.0, 0.86, 0.0, 0.0, 1.570796326795),
+            grasp: pose(0.04, 0.0, 0.005, 3.14159265359, 0.0, 0.0),
+            insertion_direction: [0.0, 0.0, -1.0],
+            approach_distance: 0.06,
+        )
     }
     # level 11
     # op15 (go_home, level 11): gripper gripper, robot ur_right; join F; after op14
@@ -212,17 +333,38 @@ program "paper_profiles_v1 ABDC" {
     # level 12
     # op17 (fasten, level 12): screwdriver screwdriver, robot ur_left; join F; after op16, op15
     step "op17 fasten s_bc1" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_bc1", hole_pose: pose(-0.092, 0.012, 0.8, 0.0, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
+        fasten(
+            robot: "ur_left",
+            screwdriver: "screwdriver",
+            fastener: "s_bc1",
+            hole_pose: pose(-0.092, 0.012, 0.8, 0.0, 0.0, 0.0),
+            approach_distance: 0.03,
+            torque: 3.0,
+        )
     }
     # level 13
     # op18 (pick_screw, level 13): screwdriver screwdriver, feeder feeder_m5, robot ur_left; join F; after op17
     step "op18 pick_screw s_bc2" {
-        pick_screw(robot: "ur_left", screwdriver: "screwdriver", feeder: "feeder_m5", screw_model: "M5x20", feeder_pose: pose(-0.45, 0.3, 0.85, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
+        pick_screw(
+            robot: "ur_left",
+            screwdriver: "screwdriver",
+            feeder: "feeder_m5",
+            screw_model: "M5x20",
+            feeder_pose: pose(-0.45, 0.3, 0.85, 3.14159265359, 0.0, 0.0),
+            approach_distance: 0.03,
+        )
     }
     # level 14
     # op19 (fasten, level 14): screwdriver screwdriver, robot ur_left; join F; after op18, op17
     step "op19 fasten s_bc2" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s_bc2", hole_pose: pose(-0.068, -0.012, 0.8, 0.0, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
+        fasten(
+            robot: "ur_left",
+            screwdriver: "screwdriver",
+            fastener: "s_bc2",
+            hole_pose: pose(-0.068, -0.012, 0.8, 0.0, 0.0, 0.0),
+            approach_distance: 0.03,
+            torque: 3.0,
+        )
     }
     # level 15: ur_left, ur_right in parallel
     parallel {

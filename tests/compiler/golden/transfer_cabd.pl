@@ -32,7 +32,11 @@ proc move_joints(robot: str, joints: list) {
 }
 
 proc shifted(target: pose, direction: list, distance: number) -> pose {
-    return translate(x: direction[0] * distance, y: direction[1] * distance, z: direction[2] * distance) * target
+    return translate(
+        x: direction[0] * distance,
+        y: direction[1] * distance,
+        z: direction[2] * distance,
+    ) * target
 }
 
 proc backed_off(tcp: pose, distance: number) -> pose {
@@ -47,7 +51,14 @@ proc backed_off(tcp: pose, distance: number) -> pose {
 # tool, into the work) at the hole is the hole pose itself; the bit comes in along the
 # approach axis over `approach_distance` [m], drives up to `torque` [N*m] and retreats.
 #   robot, screwdriver: resource ids; fastener: the fastener id.
-operation fasten(robot: str, screwdriver: str, fastener: str, hole_pose: pose, approach_distance: number, torque: number) {
+operation fasten(
+    robot: str,
+    screwdriver: str,
+    fastener: str,
+    hole_pose: pose,
+    approach_distance: number,
+    torque: number,
+) {
     let tcp = hole_pose
     let above = backed_off(tcp, approach_distance)
     move_free(robot, above)
@@ -69,7 +80,15 @@ operation go_home(robot: str, joints: list) {
 # the recipe's grasp pose relative to the part), approached and left along the tool's own
 # axis by `approach_distance` [m]; the gripper closes on the part in between.
 #   robot, gripper, jig: resource ids; part: the part id.
-operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, grasp: pose, approach_distance: number) {
+operation pick(
+    robot: str,
+    gripper: str,
+    jig: str,
+    part: str,
+    part_pose: pose,
+    grasp: pose,
+    approach_distance: number,
+) {
     let tcp = part_pose * grasp
     let above = backed_off(tcp, approach_distance)
     move_free(robot, above)
@@ -85,7 +104,14 @@ operation pick(robot: str, gripper: str, jig: str, part: str, part_pose: pose, g
 # `feeder_pose` is the TCP pose at the feeder's pick point [m], cell frame; the bit comes in
 # and leaves along the tool axis over `approach_distance` [m].
 #   robot, screwdriver, feeder: resource ids.
-operation pick_screw(robot: str, screwdriver: str, feeder: str, screw_model: str, feeder_pose: pose, approach_distance: number) {
+operation pick_screw(
+    robot: str,
+    screwdriver: str,
+    feeder: str,
+    screw_model: str,
+    feeder_pose: pose,
+    approach_distance: number,
+) {
     let above = backed_off(feeder_pose, approach_distance)
     move_free(robot, above)
     move_linear(robot, feeder_pose)
@@ -101,7 +127,16 @@ operation pick_screw(robot: str, screwdriver: str, feeder: str, screw_model: str
 # over the last `approach_distance` [m]; the gripper opens and the TCP retreats the way it
 # came.
 #   robot, gripper, target_jig: resource ids; part: the part id.
-operation place(robot: str, gripper: str, target_jig: str, part: str, part_pose: pose, grasp: pose, insertion_direction: list, approach_distance: number) {
+operation place(
+    robot: str,
+    gripper: str,
+    target_jig: str,
+    part: str,
+    part_pose: pose,
+    grasp: pose,
+    insertion_direction: list,
+    approach_distance: number,
+) {
     let tcp = part_pose * grasp
     let before = shifted(tcp, insertion_direction, -approach_distance)
     move_free(robot, before)
@@ -118,7 +153,17 @@ operation place(robot: str, gripper: str, target_jig: str, part: str, part_pose:
 # anchor's assembled pose times the grasp, coming in along `insertion_direction` (unit,
 # cell frame) over the last `approach_distance` [m], opens and retreats.
 #   robot, gripper, from_jig, target_jig: resource ids; part: the anchor part id.
-operation transfer(robot: str, gripper: str, from_jig: str, target_jig: str, part: str, from_tcp_pose: pose, tcp_pose: pose, insertion_direction: list, approach_distance: number) {
+operation transfer(
+    robot: str,
+    gripper: str,
+    from_jig: str,
+    target_jig: str,
+    part: str,
+    from_tcp_pose: pose,
+    tcp_pose: pose,
+    insertion_direction: list,
+    approach_distance: number,
+) {
     let lift = backed_off(from_tcp_pose, approach_distance)
     move_free(robot, lift)
     move_linear(robot, from_tcp_pose)
@@ -160,19 +205,42 @@ program "paper_profiles CABD" {
         branch "ur_right" {
             # op4 (pick, level 1): gripper gripper, jig jig_a, robot ur_right; join D; after op1
             step "op4 pick A" {
-                pick(robot: "ur_right", gripper: "gripper", jig: "jig_a", part: "A", part_pose: pose(0.3, 0.3, 0.81, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0), approach_distance: 0.05)
+                pick(
+                    robot: "ur_right",
+                    gripper: "gripper",
+                    jig: "jig_a",
+                    part: "A",
+                    part_pose: pose(0.3, 0.3, 0.81, 0.0, 0.0, 0.0),
+                    grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.05,
+                )
             }
         }
         branch "ur_left" {
             # op9 (pick_screw, level 1): screwdriver screwdriver, feeder feeder_m5, robot ur_left; join D; after op1, op2
             step "op9 pick_screw s1" {
-                pick_screw(robot: "ur_left", screwdriver: "screwdriver", feeder: "feeder_m5", screw_model: "M5x10", feeder_pose: pose(-0.3, 0.3, 0.85, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
+                pick_screw(
+                    robot: "ur_left",
+                    screwdriver: "screwdriver",
+                    feeder: "feeder_m5",
+                    screw_model: "M5x10",
+                    feeder_pose: pose(-0.3, 0.3, 0.85, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.03,
+                )
             }
         }
         branch "ur_2" {
             # op11 (pick, level 1): gripper gripper_2, jig jig_c, robot ur_2; join F; after op3
             step "op11 pick C" {
-                pick(robot: "ur_2", gripper: "gripper_2", jig: "jig_c", part: "C", part_pose: pose(0.3, -0.3, 0.81, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0), approach_distance: 0.05)
+                pick(
+                    robot: "ur_2",
+                    gripper: "gripper_2",
+                    jig: "jig_c",
+                    part: "C",
+                    part_pose: pose(0.3, -0.3, 0.81, 0.0, 0.0, 0.0),
+                    grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.05,
+                )
             }
         }
     }
@@ -181,79 +249,181 @@ program "paper_profiles CABD" {
         branch "ur_right" {
             # op5 (place, level 2): gripper gripper, target_jig assembly_jig, robot ur_right; join D; after op4
             step "op5 place A" {
-                place(robot: "ur_right", gripper: "gripper", target_jig: "assembly_jig", part: "A", part_pose: pose(0.0, 0.0, 0.82, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0), insertion_direction: [0.0, 0.0, -1.0], approach_distance: 0.05)
+                place(
+                    robot: "ur_right",
+                    gripper: "gripper",
+                    target_jig: "assembly_jig",
+                    part: "A",
+                    part_pose: pose(0.0, 0.0, 0.82, 0.0, 0.0, 0.0),
+                    grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0),
+                    insertion_direction: [0.0, 0.0, -1.0],
+                    approach_distance: 0.05,
+                )
             }
         }
         branch "ur_2" {
             # op12 (place, level 2): gripper gripper_2, target_jig asm_c, robot ur_2; join F; after op11
             step "op12 place C" {
-                place(robot: "ur_2", gripper: "gripper_2", target_jig: "asm_c", part: "C", part_pose: pose(0.0, 0.3, 0.82, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0), insertion_direction: [0.0, 0.0, -1.0], approach_distance: 0.05)
+                place(
+                    robot: "ur_2",
+                    gripper: "gripper_2",
+                    target_jig: "asm_c",
+                    part: "C",
+                    part_pose: pose(0.0, 0.3, 0.82, 0.0, 0.0, 0.0),
+                    grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0),
+                    insertion_direction: [0.0, 0.0, -1.0],
+                    approach_distance: 0.05,
+                )
             }
         }
     }
     # level 3
     # op6 (pick, level 3): gripper gripper, jig jig_b, robot ur_right; join D; after op2, op5
     step "op6 pick B" {
-        pick(robot: "ur_right", gripper: "gripper", jig: "jig_b", part: "B", part_pose: pose(0.3, 0.4, 0.81, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0), approach_distance: 0.05)
+        pick(
+            robot: "ur_right",
+            gripper: "gripper",
+            jig: "jig_b",
+            part: "B",
+            part_pose: pose(0.3, 0.4, 0.81, 0.0, 0.0, 0.0),
+            grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0),
+            approach_distance: 0.05,
+        )
     }
     # level 4
     # op7 (place, level 4): gripper gripper, target_jig assembly_jig, robot ur_right; join D; after op6
     step "op7 place B" {
-        place(robot: "ur_right", gripper: "gripper", target_jig: "assembly_jig", part: "B", part_pose: pose(0.2, 0.0, 0.82, 0.0, 0.0, 0.0), grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0), insertion_direction: [-1.0, 0.0, 0.0], approach_distance: 0.05)
+        place(
+            robot: "ur_right",
+            gripper: "gripper",
+            target_jig: "assembly_jig",
+            part: "B",
+            part_pose: pose(0.2, 0.0, 0.82, 0.0, 0.0, 0.0),
+            grasp: pose(0.0, 0.0, 0.02, 3.14159265359, 0.0, 0.0),
+            insertion_direction: [-1.0, 0.0, 0.0],
+            approach_distance: 0.05,
+        )
     }
     # level 5
     # op8 (go_home, level 5): gripper gripper, robot ur_right; join D; after op7
     step "op8 go_home ur_right" {
-        go_home(robot: "ur_right", joints: [0.0, -1.570796326795, 1.570796326795, -1.570796326795, -1.570796326795, 0.0])
+        go_home(
+            robot: "ur_right",
+            joints: [0.0, -1.570796326795, 1.570796326795, -1.570796326795, -1.570796326795, 0.0],
+        )
     }
     # level 6
     # op10 (fasten, level 6): screwdriver screwdriver, robot ur_left; join D; after op9, op8
     step "op10 fasten s1" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s1", hole_pose: pose(0.19, 0.0, 0.84, 3.14159265359, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
+        fasten(
+            robot: "ur_left",
+            screwdriver: "screwdriver",
+            fastener: "s1",
+            hole_pose: pose(0.19, 0.0, 0.84, 3.14159265359, 0.0, 0.0),
+            approach_distance: 0.03,
+            torque: 3.0,
+        )
     }
     # level 7: ur_right, ur_left in parallel
     parallel {
         branch "ur_right" {
             # op13 (transfer, level 7): gripper gripper, from_jig assembly_jig, target_jig asm_c, robot ur_right; join F; after op10, op12
             step "op13 transfer A+B" {
-                transfer(robot: "ur_right", gripper: "gripper", from_jig: "assembly_jig", target_jig: "asm_c", part: "A", from_tcp_pose: pose(0.0, 0.0, 0.84, 3.14159265359, 0.0, 0.0), tcp_pose: pose(-0.24, 0.3, 0.84, 3.14159265359, 0.0, 0.0), insertion_direction: [-1.0, 0.0, 0.0], approach_distance: 0.05)
+                transfer(
+                    robot: "ur_right",
+                    gripper: "gripper",
+                    from_jig: "assembly_jig",
+                    target_jig: "asm_c",
+                    part: "A",
+                    from_tcp_pose: pose(0.0, 0.0, 0.84, 3.14159265359, 0.0, 0.0),
+                    tcp_pose: pose(-0.24, 0.3, 0.84, 3.14159265359, 0.0, 0.0),
+                    insertion_direction: [-1.0, 0.0, 0.0],
+                    approach_distance: 0.05,
+                )
             }
         }
         branch "ur_left" {
             # op15 (pick_screw, level 7): screwdriver screwdriver, feeder feeder_m5, robot ur_left; join F; after op3, op10
             step "op15 pick_screw s2" {
-                pick_screw(robot: "ur_left", screwdriver: "screwdriver", feeder: "feeder_m5", screw_model: "M5x10", feeder_pose: pose(-0.3, 0.3, 0.85, 3.14159265359, 0.0, 0.0), approach_distance: 0.03)
+                pick_screw(
+                    robot: "ur_left",
+                    screwdriver: "screwdriver",
+                    feeder: "feeder_m5",
+                    screw_model: "M5x10",
+                    feeder_pose: pose(-0.3, 0.3, 0.85, 3.14159265359, 0.0, 0.0),
+                    approach_distance: 0.03,
+                )
             }
         }
     }
     # level 8
     # op14 (go_home, level 8): gripper gripper, robot ur_right; join F; after op13
     step "op14 go_home ur_right" {
-        go_home(robot: "ur_right", joints: [0.0, -1.570796326795, 1.570796326795, -1.570796326795, -1.570796326795, 0.0])
+        go_home(
+            robot: "ur_right",
+            joints: [0.0, -1.570796326795, 1.570796326795, -1.570796326795, -1.570796326795, 0.0],
+        )
     }
     # level 9
     # op16 (fasten, level 9): screwdriver screwdriver, robot ur_left; join F; after op15, op14
     step "op16 fasten s2" {
-        fasten(robot: "ur_left", screwdriver: "screwdriver", fastener: "s2", hole_pose: pose(0.01, 0.3, 0.84, 3.14159265359, 0.0, 0.0), approach_distance: 0.03, torque: 3.0)
+        fasten(
+            robot: "ur_left",
+            screwdriver: "screwdriver",
+            fastener: "s2",
+            hole_pose: pose(0.01, 0.3, 0.84, 3.14159265359, 0.0, 0.0),
+            approach_distance: 0.03,
+            torque: 3.0,
+        )
     }
     # level 10: ur_2, ur_left, ur_right in parallel
     parallel {
         branch "ur_2" {
             # op17 (go_home, level 10): robot ur_2; after op16
             step "op17 go_home ur_2" {
-                go_home(robot: "ur_2", joints: [0.0, -1.570796326795, 1.570796326795, -1.570796326795, -1.570796326795, 0.0])
+                go_home(
+                    robot: "ur_2",
+                    joints: [
+                        0.0,
+                        -1.570796326795,
+                        1.570796326795,
+                        -1.570796326795,
+                        -1.570796326795,
+                        0.0,
+                    ],
+                )
             }
         }
         branch "ur_left" {
             # op18 (go_home, level 10): robot ur_left; after op16
             step "op18 go_home ur_left" {
-                go_home(robot: "ur_left", joints: [0.0, -1.570796326795, 1.570796326795, -1.570796326795, -1.570796326795, 0.0])
+                go_home(
+                    robot: "ur_left",
+                    joints: [
+                        0.0,
+                        -1.570796326795,
+                        1.570796326795,
+                        -1.570796326795,
+                        -1.570796326795,
+                        0.0,
+                    ],
+                )
             }
         }
         branch "ur_right" {
             # op19 (go_home, level 10): robot ur_right; after op16
             step "op19 go_home ur_right" {
-                go_home(robot: "ur_right", joints: [0.0, -1.570796326795, 1.570796326795, -1.570796326795, -1.570796326795, 0.0])
+                go_home(
+                    robot: "ur_right",
+                    joints: [
+                        0.0,
+                        -1.570796326795,
+                        1.570796326795,
+                        -1.570796326795,
+                        -1.570796326795,
+                        0.0,
+                    ],
+                )
             }
         }
     }
