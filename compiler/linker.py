@@ -32,6 +32,7 @@ from pl_lang import ast as A
 from pl_lang.checker import Checker
 from pl_lang.errors import PLError
 from pl_lang.formatter import format_module, quote
+from pl_lang.layout import call_lines
 from pl_lang.loader import Unit, load_source
 from pl_lang.parser import parse
 
@@ -77,7 +78,7 @@ def _sources(op: Operation) -> dict[str, Any]:
     return src
 
 
-def _call(op: Operation, index: int, definition: A.ProcDef, template: str, file: str) -> str:
+def _call(op: Operation, index: int, definition: A.ProcDef, template: str, file: str) -> tuple[str, list[str]]:
     src = _sources(op)
     args: list[str] = []
     for p in definition.params:
@@ -90,15 +91,15 @@ def _call(op: Operation, index: int, definition: A.ProcDef, template: str, file:
         except LiteralError as e:
             place = f"operations[{index}].parameters.{p.name}"
             raise BadValue(file, place, op.id, p.name, e.expected, e.got) from None
-    return f"{definition.name}({', '.join(args)})"
+    return definition.name, args
 
 
-def _step(op: Operation, index: int, call: str, depth: int) -> list[str]:
+def _step(op: Operation, index: int, call: tuple[str, list[str]], depth: int) -> list[str]:
     pad = INDENT * depth
-    return [pad + _comment(op), f"{pad}step {quote(step_name(op))} {{", f"{pad}{INDENT}{call}", pad + "}"]
+    return [pad + _comment(op), f"{pad}step {quote(step_name(op))} {{", *call_lines(*call, depth + 1), pad + "}"]
 
 
-def _program(bop: BOP, levels: list[Level], calls: dict[str, str], index: dict[str, int]) -> list[str]:
+def _program(bop: BOP, levels: list[Level], calls: dict[str, tuple[str, list[str]]], index: dict[str, int]) -> list[str]:
     out = [f"program {quote(bop.name)} {{"]
     for lv in levels:
         robots = [b.robot for b in lv.branches]
@@ -135,7 +136,7 @@ def link(bop: BOP, templates: TemplateSet | None = None, *, bop_file: str = "bop
     `bop_file` and `output_name` only name things in messages and spans."""
     ts = templates if templates is not None else TemplateSet()
     kinds: list[str] = []
-    calls: dict[str, str] = {}
+    calls: dict[str, tuple[str, list[str]]] = {}
     index: dict[str, int] = {}
     for i, op in enumerate(bop.operations):
         found = ts.operation(op.kind)
