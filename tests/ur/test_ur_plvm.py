@@ -22,46 +22,8 @@ from vm.cli import main as plvm_main
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "paper_profiles"
 CONTEXT = [f"cell={EXAMPLE / 'cell.json'}", f"design={EXAMPLE / 'design_v2.json'}", f"tooling={EXAMPLE / 'tooling.json'}"]
 
-PROGRAM = """\
-proc move_to(robot: str, target: pose) {
-    execute_trajectory(robot, plan_trajectory(get_cell_state(), robot, target))
-}
-proc move_linear(robot: str, target: pose) {
-    execute_trajectory(robot, plan_linear(get_cell_state(), robot, target))
-}
-program "pick and place A on the right arm while the left arm picks a screw" {
-    step "unload A" { spawn_part("A", "jig_a") }
-    let grasp = pose(0, 0, 0.005, 180 deg, 0, 0)
-    parallel {
-        branch "right" {
-            step "pick A" {
-                let tcp = jig_part_pose("jig_a", "A") * grasp
-                move_to("ur_right", translate(z: 80 mm) * tcp)
-                move_linear("ur_right", tcp)
-                gripper_close("gripper", "A")
-                move_linear("ur_right", translate(z: 80 mm) * tcp)
-            }
-            step "place A" {
-                let tcp = part_assembly_pose("A") * grasp
-                move_to("ur_right", translate(z: 60 mm) * tcp)
-                move_linear("ur_right", tcp)
-                gripper_open("gripper", "A")
-                move_linear("ur_right", translate(z: 60 mm) * tcp)
-            }
-        }
-        branch "left" {
-            step "pick screw" {
-                let feeder = get_transform("feeder_m5", "world")
-                move_to("ur_left", feeder * translate(z: -30 mm))
-                move_linear("ur_left", feeder)
-                screwdriver_pick("screwdriver", "feeder_m5", "M5x20")
-                move_linear("ur_left", feeder * translate(z: -30 mm))
-            }
-        }
-    }
-    print("placed")
-}
-"""
+# the very program the twin tests run (tests/sim/test_sim_cli.py)
+PROGRAM = (Path(__file__).resolve().parents[1] / "programs" / "pick_place_a.pl").read_text(encoding="utf-8")
 
 
 @pytest.fixture
