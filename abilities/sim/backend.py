@@ -19,9 +19,9 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from abilities.motion_planner import MotionPlanner, PlannerOptions
+from abilities.motion_planner import MotionPlanner
 from abilities.registry import REGISTRY, AbilityRegistry
-from abilities.sim.context import SimContext, SimSetupError, load_context
+from abilities.sim.context import SimContext, SimSetupError, load_context, planner_options
 from abilities.sim.scene import CellScene, SceneOptions, build_scene
 from abilities.sim.services import MotionCollision, SimError, SimOptions, SimServices
 from abilities.sim.twin import pose_from_list
@@ -239,13 +239,7 @@ def create_backend(options: Mapping[str, str]) -> SimBackend:
         ctx = load_context(options)
     except FCMError as e:
         raise SimSetupError(str(e)) from None
-    planner_options = PlannerOptions()
-    if "timeout" in options:
-        try:
-            planner_options = PlannerOptions(timeout=float(options["timeout"]))
-        except ValueError:
-            raise SimSetupError(f"--backend-option timeout={options['timeout']!r}: expected a number of seconds") from None
-    return SimBackend(ctx, MotionPlanner(ctx.cell, planner_options), snapshot=options.get("snapshot"))
+    return SimBackend(ctx, MotionPlanner(ctx.cell, planner_options(options)), snapshot=options.get("snapshot"))
 
 
 def from_files(cell: str | Path, design: str | Path, bop: str | Path | None = None,

@@ -19,6 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+from abilities.motion_planner import PlannerOptions
 from abilities.registry import did_you_mean
 from fcm.bop import BOP
 from fcm.cell import Cell
@@ -193,3 +194,14 @@ def load_context(options: Mapping[str, str]) -> SimContext:
                             f"in the program's first {HEADER_LINES} lines")
     tooling = open_tooling(options["tooling"]) if options.get("tooling") else None
     return SimContext(cell=load_cell(cell_file), design=load_design(design_file), bop=bop, tooling=tooling)
+
+
+def planner_options(options: Mapping[str, str]) -> PlannerOptions:
+    """The motion planner's options from backend options: `timeout` [s] per planning query
+    (default: the planner's); a value that is not a number raises `SimSetupError`."""
+    if "timeout" not in options:
+        return PlannerOptions()
+    try:
+        return PlannerOptions(timeout=float(options["timeout"]))
+    except ValueError:
+        raise SimSetupError(f"--backend-option timeout={options['timeout']!r}: expected a number of seconds") from None

@@ -22,8 +22,8 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from abilities.motion_planner import MotionPlanner, PlannerOptions
-from abilities.sim.context import load_context
+from abilities.motion_planner import MotionPlanner
+from abilities.sim.context import load_context, planner_options
 from abilities.sim.services import SimServices
 from abilities.ur.arm import Arm, ArmError, Cancelled
 from abilities.ur.config import UrOptions, UrSetupError, parse_options
@@ -177,13 +177,7 @@ def twin_services(options: Mapping[str, str]) -> SimServices | None:
         return None
     except FCMError as e:
         raise SimSetupError(str(e)) from None
-    planner_options = PlannerOptions()
-    if "timeout" in options:
-        try:
-            planner_options = PlannerOptions(timeout=float(options["timeout"]))
-        except ValueError:
-            raise UrSetupError("timeout", f"expected a number of seconds, got {options['timeout']!r}") from None
-    return SimServices(ctx, MotionPlanner(ctx.cell, planner_options))
+    return SimServices(ctx, MotionPlanner(ctx.cell, planner_options(options)))
 
 
 def create_backend(options: Mapping[str, str]) -> UrBackend:
