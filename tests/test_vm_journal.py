@@ -329,13 +329,13 @@ class Counting(Flaky):
         super().start(call)
 
     def save_state(self) -> dict[str, Any]:
-        return {"count": self.count, "time": self._now}
+        return {"count": self.count, "time": self.now()}
 
     def restore_state(self, state: dict[str, Any]) -> None:
         if not isinstance(state.get("count"), int):
             raise StateMismatch(f"no call count in {sorted(state)}")
         self.restored = state
-        self.count, self._now = state["count"], float(state["time"])
+        self.count, self._time.now = state["count"], float(state["time"])
 
 
 @pytest.fixture

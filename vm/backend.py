@@ -134,6 +134,38 @@ class CallRecord:
 Answer = Callable[[AbilityCall], Any]
 
 
+class SimulatedTime:
+    """A simulated clock and the calls scheduled to complete on it, for backends whose calls
+    take simulated durations: `next()` returns them in order of their end time (ties by call
+    id) and moves `now` [s] to that end, so calls started together by parallel branches
+    overlap."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+        self._heap: list[tuple[float, int, Completion]] = []
+
+    def __len__(self) -> int:
+        """How many scheduled calls have not completed yet."""
+        return len(self._heap)
+
+    def schedule(self, completion: Completion, duration: float) -> None:
+        """`completion` happens `duration` [s] from now."""
+        heapq.heappush(self._heap, (self.now + duration, completion.call_id, completion))
+
+    def next(self) -> Completion:
+        """The earliest scheduled completion; `now` moves to its end. RuntimeError if none."""
+        if not self._heap:
+            raise RuntimeError("wait_next: no call is running")
+        end, _, completion = heapq.heappop(self._heap)
+        self.now = max(self.now, end)
+        return completion
+
+    def cancel(self, call_id: int) -> None:
+        """Drop the scheduled completion of `call_id` (if any)."""
+        self._heap = [h for h in self._heap if h[1] != call_id]
+        heapq.heapify(self._heap)
+
+
 class NullBackend:
     """Records every call and answers with defaults from the registry.
 
@@ -149,15 +181,14 @@ class NullBackend:
         self.durations: Mapping[str, float] = durations or {}
         self.answers: Mapping[str, Any] = answers or {}
         self.calls: list[CallRecord] = []
-        self._now = 0.0
-        self._heap: list[tuple[float, int, Completion]] = []
+        self._time = SimulatedTime()
         self._records: dict[int, CallRecord] = {}
         self._parts: dict[str, Pose] = {}
 
     def start(self, call: AbilityCall) -> None:
         ability = self.registry[call.name]
         duration = self.durations.get(call.name, ability.duration)
-        rec = CallRecord(call.id, call.name, dict(call.args), call.task, call.branch, self._now)
+        rec = CallRecord(call.id, call.name, dict(call.args), call.task, call.branch, self._time.now)
         self.calls.append(rec)
         self._records[call.id] = rec
         try:
@@ -171,26 +202,22 @@ class NullBackend:
             completion = Completion(call.id, value)
         except Exception as e:  # an answer function failed: report it as the call's error
             completion = Completion(call.id, None, e)
-        heapq.heappush(self._heap, (self._now + duration, call.id, completion))
+        self._time.schedule(completion, duration)
 
     def wait_next(self) -> Completion:
-        if not self._heap:
-            raise RuntimeError("NullBackend.wait_next: no call is running")
-        end, _, completion = heapq.heappop(self._heap)
-        self._now = max(self._now, end)
-        self._records[completion.call_id].end = self._now
+        completion = self._time.next()
+        self._records[completion.call_id].end = self._time.now
         return completion
 
     def cancel(self, call_id: int) -> None:
-        self._heap = [h for h in self._heap if h[1] != call_id]
-        heapq.heapify(self._heap)
+        self._time.cancel(call_id)
         rec = self._records.get(call_id)
         if rec is not None:
             rec.cancelled = True
-            rec.end = self._now
+            rec.end = self._time.now
 
     def now(self) -> float:
-        return self._now
+        return self._time.now
 
     def part_poses(self) -> dict[str, Pose]:
         return dict(self._parts)

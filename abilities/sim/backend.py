@@ -14,7 +14,6 @@ an unknown name) completes at once with the typed exception as its `error`.
 
 from __future__ import annotations
 
-import heapq
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -27,7 +26,7 @@ from abilities.sim.services import MotionCollision, SimError, SimOptions, SimSer
 from abilities.sim.twin import pose_from_list
 from fcm.errors import FCMError
 from fcm.pose import Pose
-from vm.backend import AbilityCall, CallRecord, Completion, StateMismatch
+from vm.backend import AbilityCall, CallRecord, Completion, SimulatedTime, StateMismatch
 
 SIM_STATE_VERSION = 1
 """Version of the dict `SimBackend.save_state` returns."""
@@ -63,14 +62,13 @@ class SimBackend:
         self.render_size = render_size
         self.calls: list[CallRecord] = []
         self._scene: CellScene | None = None
-        self._now = 0.0
-        self._heap: list[tuple[float, int, Completion]] = []
+        self._time = SimulatedTime()
         self._records: dict[int, CallRecord] = {}
         self._moving: dict[int, str] = {}  # call id of a running execute_trajectory -> robot
 
     # -- the backend protocol ------------------------------------------------------------
     def start(self, call: AbilityCall) -> None:
-        rec = CallRecord(call.id, call.name, {k: _summary(v) for k, v in call.args.items()}, call.task, call.branch, self._now)
+        rec = CallRecord(call.id, call.name, {k: _summary(v) for k, v in call.args.items()}, call.task, call.branch, self._time.now)
         self.calls.append(rec)
         self._records[call.id] = rec
         handler = self.services.handlers.get(call.name)
@@ -83,37 +81,33 @@ class SimBackend:
             if handler is None:
                 known = ", ".join(sorted([*self.services.handlers, "sim_load_cell", "sim_render"]))
                 raise SimError(call.name, f"the sim backend does not implement ability '{call.name}'; it implements: {known}")
-            value, duration = handler(call.args, self._now)
+            value, duration = handler(call.args, self._time.now)
             completion = Completion(call.id, value)
             if call.name == "execute_trajectory":
                 self._moving[call.id] = str(call.args["robot"])
         except Exception as e:  # the ability's failure is the call's error, reported by the VM
             completion = Completion(call.id, None, e)
             duration = e.after if isinstance(e, MotionCollision) else 0.0
-        heapq.heappush(self._heap, (self._now + duration, call.id, completion))
+        self._time.schedule(completion, duration)
 
     def wait_next(self) -> Completion:
-        if not self._heap:
-            raise RuntimeError("SimBackend.wait_next: no call is running")
-        end, _, completion = heapq.heappop(self._heap)
-        self._now = max(self._now, end)
-        self._records[completion.call_id].end = self._now
+        completion = self._time.next()
+        self._records[completion.call_id].end = self._time.now
         self._moving.pop(completion.call_id, None)
         return completion
 
     def cancel(self, call_id: int) -> None:
-        self._heap = [h for h in self._heap if h[1] != call_id]
-        heapq.heapify(self._heap)
+        self._time.cancel(call_id)
         robot = self._moving.pop(call_id, None)
         if robot is not None:
-            self.services.twin.stop(robot, self._now)
+            self.services.twin.stop(robot, self._time.now)
         rec = self._records.get(call_id)
         if rec is not None:
             rec.cancelled = True
-            rec.end = self._now
+            rec.end = self._time.now
 
     def now(self) -> float:
-        return self._now
+        return self._time.now
 
     def close(self) -> None:
         """End of the run: with `snapshot`, render the twin as the run left it to that PNG."""
@@ -130,7 +124,7 @@ class SimBackend:
         from planning.kpi import UR5E_POWER
 
         moving = dict(self.services.twin.moving_time)
-        out: dict[str, Any] = {"cycle_time": self._now, "moving_time": moving,
+        out: dict[str, Any] = {"cycle_time": self._time.now, "moving_time": moving,
                                "energy": UR5E_POWER * sum(moving.values())}
         if self.ctx.bop is not None and self.ctx.bop.kpis.tooling_cost is not None:
             out["tooling_cost"] = self.ctx.bop.kpis.tooling_cost
@@ -138,14 +132,14 @@ class SimBackend:
 
     def part_poses(self) -> dict[str, Pose]:
         """Pose of every part in the cell now [m] (for `plvm --report`)."""
-        return self.services.twin.part_poses(self._now)
+        return self.services.twin.part_poses(self._time.now)
 
     def save_state(self) -> dict[str, Any]:
         """The twin now (`TwinState.save`: joints, parts, screws, moving times; a running
         motion where the robot is now), the clock `time` [s] and the database, tagged
         `"backend": "sim"` with the cell's and the design's names (`vm.backend.SavesState`)."""
         return {"backend": "sim", "version": SIM_STATE_VERSION, "cell": self.ctx.cell.name,
-                "design": self.ctx.design.name, "time": self._now, **self.services.twin.save(self._now),
+                "design": self.ctx.design.name, "time": self._time.now, **self.services.twin.save(self._time.now),
                 "db": _encode(self.services.db)}
 
     def restore_state(self, state: dict[str, Any]) -> None:
@@ -160,7 +154,7 @@ class SimBackend:
         time = state.get("time")
         if isinstance(time, bool) or not isinstance(time, int | float) or not time >= 0.0:
             raise StateMismatch(f"{where}: 'time' must be a number of seconds >= 0, got {time!r}")
-        if self._heap:
+        if len(self._time):
             raise StateMismatch("the backend has calls running")
         d = self.ctx.design
         try:
@@ -171,7 +165,7 @@ class SimBackend:
         except (StateMismatch, ValueError) as e:
             raise StateMismatch(f"{where}: {e}") from None
         self.services.db = db
-        self._now = float(time)
+        self._time.now = float(time)
 
     # -- the simulator service -----------------------------------------------------------
     @property
@@ -184,7 +178,7 @@ class SimBackend:
 
     def sync(self, scene: CellScene) -> None:
         """Joints, parts and screws of the twin at `now()` into `scene`, then `mj_forward`."""
-        twin, t = self.services.twin, self._now
+        twin, t = self.services.twin, self._time.now
         for r in self.ctx.cell.robots:
             scene.set_joints(r.id, twin.joints(r.id, t))
         for p in self.ctx.design.parts:
