@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from abilities.ur.arm_errors import Aborted, ArmError, ArmUnreachable, Cancelled, NotStarted
 from abilities.ur.config import DigitalOutput, UrOptions
 from abilities.ur.dashboard import DashboardClient, DashboardError
 from abilities.ur.robotiq import RobotiqGripper
@@ -25,7 +26,7 @@ from abilities.ur.rtde_client import RTDEClient, RTDEError
 from abilities.ur.urscript import stop_program, trajectory_program
 
 if TYPE_CHECKING:
-    from abilities.ur.safety import Fault, Supervisor
+    from abilities.ur.safety import Supervisor
 
 SCRIPT_PORT = 30003
 RUNNING, NORMAL = 7, 1
@@ -36,34 +37,6 @@ STILL = 0.005
 """[rad/s]: an arm whose every joint is slower than this is stopped."""
 IO_INPUTS = ["standard_digital_output_mask", "standard_digital_output", "configurable_digital_output_mask",
              "configurable_digital_output", "tool_digital_output_mask", "tool_digital_output"]
-
-
-class ArmError(RuntimeError):
-    """The arm refused or failed: `robot` and what happened."""
-
-    def __init__(self, robot: str, message: str) -> None:
-        super().__init__(f"robot '{robot}': {message}")
-        self.robot = robot
-
-
-class ArmUnreachable(ArmError, ConnectionError):
-    """The controller at the arm's address cannot be reached (an OSError: plvm exits 2)."""
-
-
-class NotStarted(ArmError):
-    """The motion was refused before anything was sent to the arm (it did not move)."""
-
-
-class Cancelled(Exception):
-    """The motion was cancelled (its branch was); the arm was stopped."""
-
-
-class Aborted(Exception):
-    """The cell was halted by `fault` while this arm's motion ran."""
-
-    def __init__(self, fault: Fault) -> None:
-        super().__init__(str(fault))
-        self.fault = fault
 
 
 _tokens = itertools.count(int(time.time()) % 100_000 * 1000 + 1)
@@ -313,3 +286,6 @@ class Arm:
             if time.monotonic() > deadline:
                 raise ArmError(self.robot, f"digital output {out.kind}{out.index} did not become {value}")
             time.sleep(POLL)
+
+
+__all__ = ["Aborted", "Arm", "ArmError", "ArmUnreachable", "Cancelled", "NotStarted"]

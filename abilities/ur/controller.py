@@ -33,40 +33,19 @@ from scipy.spatial.transform import Rotation
 from abilities.motion_planner import CellState, Trajectory
 from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.trajectory import TrajectoryLimits, time_parametrize
-from abilities.sim.motion_check import Contact, first_contact
+from abilities.sim.motion_check import first_contact
 from abilities.sim.services import SimServices
 from abilities.sim.twin import Motion
-from abilities.ur import screwdriver
 from abilities.ur.arm import Aborted, Arm, ArmError, Cancelled, NotStarted
 from abilities.ur.config import UrOptions
-from abilities.ur.robotiq import OBJ_AT_POSITION, GripperError
+from abilities.ur.refusal import MotionRefused, UrError
 from abilities.ur.safety import CellHalted, Supervisor
+from abilities.ur.tool_abilities import ToolAbilities
 from abilities.ur.validate import check_trajectory, stopping_path
 from fcm.pose import Pose
 
 HARDWARE = ("execute_trajectory", "get_robot_pose", "gripper_close", "gripper_open", "screwdriver_pick",
             "screwdriver_drive", "get_cell_state")
-
-
-class UrError(RuntimeError):
-    """An ability the ur backend refuses: `ability` and why."""
-
-    def __init__(self, ability: str, message: str) -> None:
-        super().__init__(message)
-        self.ability = ability
-
-
-class MotionRefused(UrError):
-    """The twin found `robot`'s trajectory in collision `after` [s] into it (with the other
-    arms moving along their running trajectories): `pairs` in contact. The arm did not move."""
-
-    def __init__(self, robot: str, contact: Contact, stopping: bool = False) -> None:
-        pairs = ", ".join(f"{a}-{b}" for a, b in contact.pairs)
-        what = (f"would collide if stopped {contact.after:.3f} s into its trajectory (stopj stopping distance)"
-                if stopping else f"would collide {contact.after:.3f} s into its trajectory")
-        super().__init__("execute_trajectory", f"robot '{robot}' {what}: {pairs}; it did not move (did another robot "
-                         "move after this trajectory was planned?)")
-        self.robot, self.after, self.pairs, self.stopping = robot, contact.after, contact.pairs, stopping
 
 
 def as_trajectory(robot: str, value: Any, services: SimServices | None) -> tuple[np.ndarray, np.ndarray]:
@@ -113,7 +92,7 @@ def base_pose(tcp: list[float]) -> Pose:
                                       [np.zeros((1, 3)), np.ones((1, 1))]]))
 
 
-class Controller:
+class Controller(ToolAbilities):
     """Handlers `(args, cancel) -> value` of the hardware abilities; `lock` guards the
     twin (`services`), which every worker thread shares."""
 
@@ -295,76 +274,6 @@ class Controller:
         if self.services is None:
             return CellState(robots={r: a.joints().tolist() for r, a in self.arms.items()}).model_dump(mode="json")
         return self.delegate("get_cell_state", args)
-
-    def _gripper(self, name: str, args: Mapping[str, Any], close: bool) -> None:
-        o, robot = self.options, self.robot_of(name, args) or ""
-        g = self.arm(robot).gripper
-
-        def act() -> None:
-            def check() -> None:
-                self.supervisor.check(robot)
-
-            try:
-                g.activate(o.gripper_timeout, check)
-                pos, obj = g.move(o.gripper_closed if close else o.gripper_open, o.gripper_speed, o.gripper_force,
-                                  o.gripper_timeout, check)
-            except GripperError as e:
-                raise UrError(name, f"robot '{robot}', gripper '{args['gripper']}': {e}") from None
-            if close and obj == OBJ_AT_POSITION and o.require_object:
-                raise UrError(name, f"gripper '{args['gripper']}' closed fully (position {pos}) without detecting "
-                                    f"part '{args['part']}'")
-            if not close and obj != OBJ_AT_POSITION:
-                raise UrError(name, f"gripper '{args['gripper']}' stopped at {pos} while opening (OBJ {obj})")
-
-        def undo() -> None:
-            if self.services is None:
-                return
-            twin, t = self.services.twin, self.clock()
-            if close:
-                twin.detach(str(args["part"]), t)
-            else:
-                twin.attach(str(args["part"]), robot, str(args["gripper"]), t)
-
-        self._booked(name, args, act, undo)
-
-    def gripper_close(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
-        self._gripper("gripper_close", args, True)
-
-    def gripper_open(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
-        self._gripper("gripper_open", args, False)
-
-    def screwdriver_pick(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
-        o, arm = self.options, self.arm(self.robot_of("screwdriver_pick", args) or "")
-
-        def act() -> None:
-            arm.set_output(o.screw_pick_output, True, self.supervisor)
-            self.supervisor.sleep(o.screw_pick_time, arm.robot)
-
-        def undo() -> None:
-            if self.services is not None:
-                self.services.twin.screw_on_bit.pop(str(args["screwdriver"]), None)
-
-        self._booked("screwdriver_pick", args, act, undo)
-
-    def screwdriver_drive(self, args: Mapping[str, Any], cancel: threading.Event) -> None:
-        o, arm = self.options, self.arm(self.robot_of("screwdriver_drive", args) or "")
-        if float(args["torque"]) <= 0:
-            raise UrError("screwdriver_drive", f"torque must be > 0 N*m, got {args['torque']}")
-        screw = self.services.twin.screw_on_bit.get(str(args["screwdriver"])) if self.services else None
-        try:
-            program = screwdriver.program_for(o, float(args["torque"]), str(args["fastener"]))
-        except screwdriver.ScrewError as e:
-            raise UrError("screwdriver_drive", str(e)) from None
-
-        def act() -> None:
-            screwdriver.drive(arm, o, self.supervisor, program, str(args["fastener"]))
-
-        def undo() -> None:
-            if self.services is not None and screw is not None:
-                self.services.twin.screw_on_bit[str(args["screwdriver"])] = screw
-                self.services.twin.screws.pop(str(args["fastener"]), None)
-
-        self._booked("screwdriver_drive", args, act, undo)
 
 
 __all__ = ["HARDWARE", "ArmError", "Controller", "MotionRefused", "UrError", "as_trajectory", "base_pose"]
