@@ -158,8 +158,9 @@ class TwinState:
         `robots` (id → `joints` [rad] and `moving_time` [s]; a running motion is saved
         where the robot is at `t`, as if stopped there, its moving time counted up to `t`),
         `parts` (id → `pose` [x, y, z, qw, qx, qy, qz] [m], `jig`, and when attached
-        `robot`, `tool`, `offset`), `screws` (fastener id → pose) and `screw_on_bit`
-        (screwdriver id → screw model). Does not change the twin."""
+        `robot`, `tool`, `offset`), `screws` (fastener id → pose), `screw_on_bit`
+        (screwdriver id → screw model) and `finger_width` (gripper id → the opening [m] it
+        closed to on the part it holds). Does not change the twin."""
         robots: dict[str, Any] = {}
         for r in self.rest:
             m = self.motion.get(r)
@@ -173,7 +174,8 @@ class TwinState:
                 d.update(robot=p.robot, tool=p.tool, offset=_flat(p.offset))
             parts[p.id] = d
         return {"robots": robots, "parts": parts, "screws": {f: _flat(q) for f, q in self.screws.items()},
-                "screw_on_bit": dict(self.screw_on_bit)}
+                "screw_on_bit": dict(self.screw_on_bit),
+                "finger_width": {g: float(w) for g, w in self.finger_width.items()}}
 
     def restore(self, state: Mapping[str, Any], part_ids: Collection[str], fastener_ids: Collection[str]) -> None:
         """Replace the twin by `state` (from `save`); robots stand still at their saved joints.
@@ -189,6 +191,7 @@ class TwinState:
                      for pid, v in state["parts"].items()}
             screws = {str(f): pose_from_list(q) for f, q in state["screws"].items()}
             bits = {str(k): str(v) for k, v in state["screw_on_bit"].items()}
+            widths = {str(g): _width(w) for g, w in state.get("finger_width", {}).items()}
         except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise StateMismatch(f"malformed sim state ({type(e).__name__}: {e})") from None
         cell = self.cell
@@ -213,10 +216,22 @@ class TwinState:
         for tool in bits:
             if tool not in tools:
                 raise StateMismatch(f"screw on the bit of '{tool}': the tool is not in cell '{cell.name}'")
+        holding = {p.tool for p in parts.values() if p.robot is not None}
+        for tool in widths:
+            if tool not in holding:
+                raise StateMismatch(f"finger width of gripper '{tool}': the gripper holds no part in the saved state")
         self.rest = {r: q for r, (q, _) in robots.items()}
         self.moving_time = {r: m for r, (_, m) in robots.items()}
         self.motion = {}
         self.parts, self.screws, self.screw_on_bit = parts, screws, bits
+        self.finger_width = widths
+
+
+def _width(v: Any) -> float:
+    """A saved finger opening [m]: a finite number >= 0 (a ValueError otherwise)."""
+    if isinstance(v, bool) or not isinstance(v, int | float) or not 0.0 <= float(v) < float("inf"):
+        raise ValueError(f"a finger width must be a number of metres >= 0, got {v!r}")
+    return float(v)
 
 
 def _flat(p: Pose) -> list[float]:

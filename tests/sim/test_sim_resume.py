@@ -53,6 +53,8 @@ def test_resumed_step_finds_the_part_an_earlier_step_picked(tmp_path: Path, caps
     assert state["backend"] == "sim" and state["time"] == line["time"] > 0
     assert state["parts"]["A"]["robot"] == "ur_right" and state["parts"]["A"]["tool"] == "gripper"
     assert state["screw_on_bit"] == {"screwdriver": "M5x20"}  # "pick screw" completed earlier
+    width = state["finger_width"]["gripper"]  # the opening the fingers closed to on A
+    assert set(state["finger_width"]) == {"gripper"} and 0.0 < width < 0.085
     code, resumed = run(tmp_path, "--resume", str(journal))
     assert code == 0, capsys.readouterr().err
     status = {s["name"]: s["status"] for s in resumed["steps"]}
@@ -128,6 +130,9 @@ def edit_state(journal: Path, change: Any) -> None:
     (lambda s: s["parts"].update(Z=s["parts"].pop("A")), "part 'Z' is not in the design"),
     (lambda s: s["parts"]["A"].update(jig="jig_z"), "jig 'jig_z' is not in cell 'two_ur5e_cell'"),
     (lambda s: s["screw_on_bit"].update(driver2="M5x20"), "the tool is not in cell"),
+    (lambda s: s["finger_width"].update(screwdriver=0.01), "gripper 'screwdriver': the gripper holds no part"),
+    (lambda s: s["finger_width"].update(gripper=-0.01), "a finger width must be a number of metres >= 0"),
+    (lambda s: s["finger_width"].update(gripper=True), "a finger width must be a number of metres >= 0"),
     (lambda s: s["robots"]["ur_left"].update(joints=[0.0, 1.0]), "joints must be 6 finite numbers"),
     (lambda s: s.update(backend="ur"), "not a sim backend state"),
     (lambda s: s.pop("parts"), "malformed sim state"),
@@ -184,3 +189,17 @@ def test_save_restore_round_trip(backend: SimBackend, call: Any) -> None:
     with pytest.raises(StateMismatch, match="robots differ"):
         fresh.restore_state({**state, "robots": {}})
     assert fresh.save_state() == state  # a refused state changes nothing
+
+
+def test_held_part_keeps_its_finger_opening(tmp_path: Path) -> None:
+    """The width the gripper closed to on A comes back with the state (the scene draws the
+    fingers there, not open); a state saved before `finger_width` existed still resumes."""
+    journal = tmp_path / "j.jsonl"
+    assert run(tmp_path, "--journal", str(journal), "--quiet")[0] == 0
+    state = keep_until(journal, "pick A")["state"]
+    fresh = from_files(CELL, DESIGN, tooling=TOOLING)
+    fresh.restore_state(json.loads(json.dumps(state)))
+    assert fresh.services.twin.finger_width == state["finger_width"] and fresh.save_state() == state
+    old = from_files(CELL, DESIGN, tooling=TOOLING)
+    old.restore_state({k: v for k, v in state.items() if k != "finger_width"})
+    assert old.services.twin.finger_width == {} and old.save_state()["parts"] == state["parts"]
