@@ -32,6 +32,7 @@ BACKEND_OPTIONS: dict[str, dict[str, str]] = {
         "seed": "run seed of the motion planner (as plvm --seed)",
         "video": "MP4 file: the twin recorded at 30 fps of simulated time (docs/run_report.md)",
         "checks": "'all' (default) or 'kinematic': without the held-part, support and grasp-width checks (docs/sim.md)",
+        "insertion": "'physics' (default) or 'kinematic': final approaches simulated with contacts and a compliant tool, or not (docs/sim.md)",
     },
 }
 """Backend name -> its option keys with a one-line help each."""

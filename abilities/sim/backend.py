@@ -335,7 +335,8 @@ def create_backend(options: Mapping[str, str]) -> SimBackend:
     `bop`, `cell`, `design`, `tooling`; `timeout` [s] per planning query; `snapshot=PNG`, a
     picture of the twin as the run left it, written when plvm closes the backend; `video=MP4`,
     the run at 30 fps of simulated time, `abilities.sim.video`; `checks=kinematic`, the twin
-    without the held-part, support and grasp-width checks). Bad or missing files raise
+    without the held-part, support, grasp-width and insertion checks; `insertion=kinematic`,
+    without the insertion physics alone). Bad or missing files raise
     `SimSetupError` (a ValueError: plvm reports it and exits 2)."""
     video = None
     if "video" in options:
@@ -349,8 +350,11 @@ def create_backend(options: Mapping[str, str]) -> SimBackend:
     checks = options.get("checks", "all")
     if checks not in ("all", "kinematic"):
         raise SimSetupError(f"--backend-option checks={checks}: expected 'all' or 'kinematic'")
-    sim = SimOptions() if checks == "all" else SimOptions(check_parts=False, check_support=False, check_width=False,
-                                                    check_fingers=False)
+    insertion = options.get("insertion", "physics")
+    if insertion not in ("physics", "kinematic"):
+        raise SimSetupError(f"--backend-option insertion={insertion}: expected 'physics' or 'kinematic'")
+    sim = SimOptions(check_insertion=insertion == "physics") if checks == "all" else \
+        SimOptions(check_parts=False, check_support=False, check_width=False, check_fingers=False, check_insertion=False)
     return SimBackend(ctx, MotionPlanner(ctx.cell, planner_options(options, ctx)), options=sim,
                       snapshot=options.get("snapshot"), output_dir=options.get("output_dir"), video=video)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from abilities.sim.fingers import FingerHit
+from abilities.sim.insertion import Insertion
 from abilities.sim.motion_check import Contact
 from abilities.sim.part_check import PartHit
 from abilities.sim.settle import Unsettled
@@ -76,3 +77,26 @@ class FingerCollision(SimError):
                          f"penetrates {other} by {hit.depth * 1000:.1f} mm")
         self.gripper, self.part, self.finger, self.other, self.depth = gripper, part, hit.finger, hit.other, hit.depth
         self.pairs = ((gripper, hit.other.removeprefix("jig ")),)
+
+
+class InsertionFailed(SimError):
+    """The final approach of `part` held by `robot`, simulated with contacts and a compliant
+    tool (`abilities.sim.insertion`), jammed (code `jammed`: it stopped `needed - depth` [m]
+    short of its assembled pose) or pressed harder than the allowed force (code
+    `force_limit`); `force` [N] the contact force, `others` the parts (jigs) it touched,
+    `time` [s] when the robot stopped."""
+
+    def __init__(self, robot: str, ins: Insertion, time: float, limit: float) -> None:
+        others = ", ".join(f"'{o}'" for o in ins.contacts) or "nothing"
+        force = f"contact force {ins.force:.0f} N" + (f" (over the allowed {limit:g} N)" if ins.limited else "")
+        if ins.reached:
+            text = f"part '{ins.part}' held by robot '{robot}' reached its assembled pose but pressed {others} too hard: {force}"
+        else:
+            text = (f"part '{ins.part}' held by robot '{robot}' jammed on {others}: it went {ins.depth * 1000:.1f} of the "
+                    f"{ins.needed * 1000:.1f} mm to its assembled pose ({(ins.needed - ins.depth) * 1000:.1f} mm short, "
+                    f"{ins.error * 1000:.1f} mm off), {force}")
+        super().__init__("execute_trajectory", f"{text}; the robot stopped at t = {time:.3f} s")
+        self.code = "force_limit" if ins.reached else "jammed"
+        self.robot, self.part, self.others, self.force = robot, ins.part, ins.contacts, ins.force
+        self.depth, self.needed, self.time = ins.depth, ins.needed, time
+        self.pairs = tuple((ins.part, o.removeprefix("jig ")) for o in ins.contacts)

@@ -27,9 +27,11 @@ from abilities.motion_planner import (
 from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.trajectory import time_parametrize
 from abilities.registry import REGISTRY, AbilityRegistry, did_you_mean
+from abilities.sim.approach import ApproachOptions, final_approach_check
 from abilities.sim.context import SimContext, SimSetupError, UnknownName
-from abilities.sim.errors import MotionCollision, PartCollision, SimError
+from abilities.sim.errors import InsertionFailed, MotionCollision, PartCollision, SimError
 from abilities.sim.frames import FrameServices
+from abilities.sim.insertion import InsertionOptions
 from abilities.sim.motion_check import first_contact
 from abilities.sim.part_check import PartCheckOptions, PartGeometry, held_part_hit
 from abilities.sim.settle import SettleOptions
@@ -56,7 +58,9 @@ class SimOptions:
     fit the stroke (`grasp_check.py`). `check_fingers`: the 2F-85's finger links closed to
     that width must not penetrate other parts or the jigs (`jig_box` [m], the planner's
     stand-in box under each jig pose), nor the grasped part outside the pads (`fingers.py`). `screw_angle` [rad]: a screw is driven only with the
-    bit's axis (TCP +z) this close to the hole's (+z into the hole)."""
+    bit's axis (TCP +z) this close to the hole's (+z into the hole). `check_insertion`: the
+    final approach of a held part into its assembled pose is simulated with contacts and a
+    compliant tool (`approach.py`, `insertion.py`; options `approach`, `insertion`)."""
 
     grasp_tolerance: float = 0.02
     reach_tolerance: float = 0.05
@@ -72,6 +76,9 @@ class SimOptions:
     jig_box: tuple[float, float, float] = JIG_STAND_IN
     screw_angle: float = 0.035
     settle: SettleOptions = field(default_factory=SettleOptions)
+    check_insertion: bool = True
+    approach: ApproachOptions = field(default_factory=ApproachOptions)
+    insertion: InsertionOptions = field(default_factory=InsertionOptions)
 
 
 Result = tuple[Any, float]
@@ -240,6 +247,12 @@ class SimServices(ToolServices, FrameServices):
                 keep = max(1, int(np.searchsorted(times, hit.last_free, side="right")))
                 self.twin.start_motion(robot, t, times[:keep], positions[:keep])
                 raise MotionCollision(robot, hit)
+        if self.options.check_insertion:
+            ins = final_approach_check(self, robot, times, positions, t)
+            if ins is not None and (not ins.reached or ins.limited):
+                keep = max(1, int(np.searchsorted(times, ins.stop, side="right")))
+                self.twin.start_motion(robot, t, times[:keep], positions[:keep])
+                raise InsertionFailed(robot, ins, t + ins.stop, self.options.insertion.max_force)
         if self.options.check_parts:
             part_hit = held_part_hit(self, robot, times, positions, t)
             if part_hit is not None:
