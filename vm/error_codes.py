@@ -8,6 +8,8 @@ otherwise the code comes from its class (by name, so the VM imports no backend):
 |---|---|---|
 | `collision` | a motion hit something (`MotionCollision`; the twin's `PartCollision`: a held part penetrates another) | `robot`, `pairs` ([[a, b], ...]), `time` [s] |
 | `unsupported` | the twin's settle after a release: a part falls or tips (`Unsupported`) | |
+| `jammed` | the twin's insertion physics: a held part stopped short of its assembled pose (`InsertionFailed`) | `robot`, `pairs`, `time` [s] |
+| `force_limit` | the twin's insertion physics: the part went home but the contact force passed the allowed force (`InsertionFailed`) | `robot`, `pairs`, `time` [s] |
 | `unreachable` | no IK solution (`Unreachable`) | `robot`, `reason`, `pairs` |
 | `in_collision` | start or goal in collision (`StartInCollision`, `GoalInCollision`) | `robot`, `pairs` |
 | `no_plan` | no path found (`NoPlan`) | `robot`, `reason` |

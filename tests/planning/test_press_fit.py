@@ -4,6 +4,7 @@ limit, the `press.pl` template, and the twin's alignment check (examples/bracket
 from __future__ import annotations
 
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -69,12 +70,23 @@ def test_misaligned_press_fails_in_the_twin(tmp_path: Path, capsys: pytest.Captu
     failed = [s for s in rep["steps"] if s["status"] == "failed"]
     assert [s["name"] for s in failed] == ["op14 press C"]
     assert "part 'C' is 2.00 mm and 0.00 deg from its assembled pose (tolerance 0.5 mm): not aligned" in failed[0]["error"]
-    # with the held-part check (the default), the pin already runs into B's hole rim on the way in
-    assert plvm_main([str(program), "--backend", "sim", "--report", str(report), "--backend-option", "timeout=10"]) == 1
+    # with the held-part check but no insertion physics, the pin already runs into B's hole rim on the way in
+    assert plvm_main([str(program), "--backend", "sim", "--report", str(report), "--backend-option", "timeout=10",
+                      "--backend-option", "insertion=kinematic"]) == 1
     rep = json.loads(report.read_text())
     failed = [s for s in rep["steps"] if s["status"] == "failed"]
     assert [s["name"] for s in failed] == ["op14 press C"]
     assert "part 'C' held by robot 'ur_right' penetrates part 'B'" in failed[0]["error"]
+    # with the insertion physics (the default), the pin's end lands on the foot's top face and jams there: the
+    # pin's end (z 22.5 - 12 = 10.5 mm at its pose) stops on the 8 mm foot (top at z 18 mm), 7.5 mm short
+    assert plvm_main([str(program), "--backend", "sim", "--report", str(report), "--backend-option", "timeout=10"]) == 1
+    rep = json.loads(report.read_text())
+    failed = [s for s in rep["steps"] if s["status"] == "failed"]
+    assert [s["name"] for s in failed] == ["op14 press C"]
+    m = re.search(r"part 'C' held by robot 'ur_right' jammed on 'B': it went ([0-9.]+) of the 60.0 mm to its assembled "
+                  r"pose \(([0-9.]+) mm short", failed[0]["error"])
+    assert m is not None, failed[0]["error"]
+    assert float(m.group(2)) == pytest.approx(7.5, abs=0.3)
 
 
 def test_press_force_beyond_the_robot_fails_tool_matching(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -12,6 +12,7 @@ End to end: the paper's v2 and v1 with the insertion physics on (the default).
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,9 @@ import abilities.sim.services as services_module
 from abilities.sim.approach import ApproachOptions, approach_axis
 from abilities.sim.backend import create_backend
 from abilities.sim.context import SimSetupError
+from abilities.sim.errors import InsertionFailed
 from abilities.sim.insertion import Insertion, InsertionOptions, Solid, simulate
+from vm.error_codes import ability_error_code
 
 PLATE_T, HOLE_R, PEG_R, PEG_L, SECTIONS = 0.010, 0.0052, 0.005, 0.030, 64
 CLEARANCE = HOLE_R * math.cos(math.pi / SECTIONS) - PEG_R
@@ -76,6 +79,15 @@ def test_an_offset_beyond_the_clearance_jams_on_the_top_face(offset: float) -> N
     assert r.needed - r.depth == pytest.approx(PLATE_T, abs=3e-4)  # its end on the top face
     assert r.limited and r.force >= InsertionOptions().max_force  # the robot pressed until the force limit
     assert r.stop < 0.6  # it stopped following the robot before the end of the move (0.6 s)
+
+
+def test_a_jam_is_an_error_with_its_code_and_pairs() -> None:
+    err = InsertionFailed("ur_right", _insert(offset=1e-3), 12.5, InsertionOptions().max_force)
+    code, data = ability_error_code(err)
+    assert code == "jammed" and data["pairs"] == [["peg", "plate"]] and data["robot"] == "ur_right"
+    assert re.match(r"part 'peg' held by robot 'ur_right' jammed on 'plate': it went [0-9.]+ of the 60.0 mm to its "
+                    r"assembled pose \((9\.[7-9]|10\.[0-3]) mm short, .* contact force [0-9]+ N \(over the allowed 50 N\); "
+                    r"the robot stopped at t = 12.500 s", str(err)), str(err)
 
 
 def test_an_oversized_peg_jams() -> None:
