@@ -117,9 +117,9 @@ def _twin_run(program: Path, options: SimOptions) -> tuple[RunResult, SimBackend
 
 
 def test_forced_abedjc_fails_where_c_goes_through_d(abedjc: Path) -> None:
-    """With the held-part check alone (the support settle off), the step that places C fails,
-    naming D and the depth."""
-    result, backend = _twin_run(abedjc, SimOptions(check_support=False))
+    """With the held-part check alone (the support settle and the insertion physics off), the
+    step that places C fails, naming D and the depth."""
+    result, backend = _twin_run(abedjc, SimOptions(check_support=False, check_insertion=False))
     assert result.status == "failed"
     failed = [s for s in result.steps if s.status == "failed"]
     assert len(failed) == 1 and failed[0].name.endswith("place C")
@@ -130,6 +130,19 @@ def test_forced_abedjc_fails_where_c_goes_through_d(abedjc: Path) -> None:
     assert failure["kind"] == "PartCollision" and [list(p) for p in failure["pairs"]] == [["C", "D"]]
     depth = re.search(r"by ([0-9.]+) mm", failure["message"])
     assert depth is not None and float(depth.group(1)) == pytest.approx(8.0, abs=0.5)  # D is 8 mm thick
+
+
+def test_forced_abedjc_with_insertion_physics_jams_c_on_d(abedjc: Path) -> None:
+    """With the insertion physics (the support settle off), C's final approach jams: its lower
+    spigot passes D's 6.2 mm hole and its body (40 mm + two 4 mm spigots) lands on D's top
+    face, 40 + 8 = 48 mm above where its body's bottom belongs (on A)."""
+    result, _ = _twin_run(abedjc, SimOptions(check_support=False))
+    failed = [s for s in result.steps if s.status == "failed"]
+    assert len(failed) == 1 and failed[0].name.endswith("place C")
+    m = re.search(r"part 'C' held by robot 'ur_right' jammed on 'D': it went [0-9.]+ of the [0-9.]+ mm to its assembled "
+                  r"pose \(([0-9.]+) mm short", failed[0].error or "")
+    assert m is not None, failed[0].error
+    assert float(m.group(1)) == pytest.approx(48.0, abs=0.5)
 
 
 def test_forced_abedjc_with_all_checks_fails_earlier_at_d_on_one_standoff(abedjc: Path) -> None:
