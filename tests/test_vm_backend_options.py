@@ -31,7 +31,7 @@ def test_unknown_key_is_exit_2_with_known_keys(backend: str, key: str, hint: str
 
 
 def test_declared_keys() -> None:
-    assert known_options("sim") == ["bop", "cell", "checks", "design", "seed", "snapshot", "timeout", "tooling", "video"]
+    assert known_options("sim") == ["bop", "cell", "checks", "design", "insertion", "seed", "snapshot", "timeout", "tooling", "video"]
     ur = known_options("ur") or []
     assert {"hosts", "tools", "servo_dt", "bop", "cell", "design", "tooling", "timeout"} <= set(ur) and "program" not in ur
     assert known_options("some_user_backend") is None  # undeclared: any key goes

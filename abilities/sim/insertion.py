@@ -102,16 +102,50 @@ def _near(lo: np.ndarray, hi: np.ndarray, box: tuple[np.ndarray, np.ndarray], gr
 
 def prisms(mesh: trimesh.Trimesh, m: np.ndarray, keep: np.ndarray, depth: float) -> list[np.ndarray]:
     """The triangles `keep` (mask) of `mesh` placed at `m` (4x4), each extruded `depth` [m]
-    against its outward normal: one 6 x 3 vertex array per prism, cell frame [m]."""
+    against its outward normal: one vertex array (cell frame [m]) per prism. A flat face of
+    the mesh (`facets`) that is a convex polygon with all its triangles kept is one prism."""
     v = np.asarray(mesh.vertices) @ m[:3, :3].T + m[:3, 3]
     n = np.asarray(mesh.face_normals) @ m[:3, :3].T
     f = np.asarray(mesh.faces)
     area = np.asarray(mesh.area_faces)
+    todo = keep & (area > 1e-10)
     out = []
-    for i in np.nonzero(keep & (area > 1e-10))[0]:
+    normals = np.asarray(mesh.facets_normal)
+    if len(normals):
+        side = np.where(np.abs(normals[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+        us = np.cross(normals, side)
+        us /= np.linalg.norm(us, axis=1)[:, None]
+        ws = np.cross(normals, us)
+    local = np.asarray(mesh.vertices)
+    for k, facet in enumerate(mesh.facets):
+        if not todo[facet].all():
+            continue
+        pts = np.unique(f[facet].ravel())
+        flat = local[pts]
+        if _polygon_area(np.column_stack([flat @ us[k], flat @ ws[k]])) <= area[facet].sum() * (1 + 1e-6):
+            top = v[pts]
+            out.append(np.vstack([top, top - depth * (normals[k] @ m[:3, :3].T)]))
+            todo[facet] = False
+    for i in np.nonzero(todo)[0]:
         tri = v[f[i]]
         out.append(np.vstack([tri, tri - depth * n[i]]))
     return out
+
+
+def _polygon_area(p: np.ndarray) -> float:
+    """Area [m^2] of the convex hull of 2-D points `p` (monotone chain)."""
+    pts = sorted(map(tuple, p.tolist()))
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        h: list[tuple[float, float]] = []
+        for q in seq:
+            while len(h) >= 2 and (h[-1][0] - h[-2][0]) * (q[1] - h[-2][1]) - (h[-1][1] - h[-2][1]) * (q[0] - h[-2][0]) <= 0:
+                h.pop()
+            h.append(q)
+        return h
+
+    hull = half(pts)[:-1] + half(pts[::-1])[:-1]
+    return abs(sum(a[0] * b[1] - a[1] * b[0] for a, b in zip(hull, hull[1:] + hull[:1], strict=True))) / 2
 
 
 def is_convex(mesh: trimesh.Trimesh) -> bool:
@@ -194,6 +228,8 @@ def simulate(part: str, moving: Solid, poses: np.ndarray, times: np.ndarray, tar
     inertia = o.mass * max(radius / 2, 0.01) ** 2
     body.mass, body.inertia, body.explicitinertial = o.mass, [inertia] * 3, True
     local = moving.mesh.copy().apply_translation(-center)
+    shift = np.eye(4)
+    shift[:3, 3] = -center
     n_static = len(names)
     if is_convex(local):
         _add_mesh(spec, body, "held#0", np.asarray(local.convex_hull.vertices), 1, o)
@@ -205,7 +241,7 @@ def simulate(part: str, moving: Solid, poses: np.ndarray, times: np.ndarray, tar
         keep = np.zeros(len(local.faces), dtype=bool)
         for b in regions.values():
             keep |= _near(lo, hi, b, o.margin)
-        for k, verts in enumerate(prisms(local, np.eye(4), keep, o.shell)):
+        for k, verts in enumerate(prisms(moving.mesh, shift, keep, o.shell)):
             _add_mesh(spec, body, f"held#{k}", verts, 1, o)
     model = spec.compile()
     data = mujoco.MjData(model)
