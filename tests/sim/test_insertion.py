@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import math
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +98,26 @@ def test_an_oversized_peg_jams() -> None:
     assert r.needed - r.depth == pytest.approx(PLATE_T, abs=3e-4)
 
 
+def test_pressing_past_the_seat_is_over_the_force_limit() -> None:
+    """A 20 mm cube lowered onto a plate, its target resting on the plate's top face, the
+    robot commanded 3 mm past it: the compliant tool (20 kN/m along the axis) would press
+    60 N; the part is home but the robot stops at the 50 N limit (2.5 mm past)."""
+    o = InsertionOptions()
+    block = trimesh.creation.box(extents=(0.02, 0.02, 0.02))
+    target = np.eye(4)
+    target[2, 3] = PLATE_T / 2 + 0.01  # resting on the top face (z = 5 mm)
+    n = 200
+    poses = np.repeat(target[None], n, axis=0)
+    poses[:, 2, 3] = np.linspace(target[2, 3] + 0.03, target[2, 3] - 0.003, n)
+    plate = trimesh.creation.box(extents=(0.06, 0.06, PLATE_T))
+    r = simulate("block", Solid(block, np.eye(4)), poses, np.linspace(0.0, 0.33, n), target, DOWN,
+                 {"plate": Solid(plate, np.eye(4))}, {}, 5e-4, o)
+    assert r.reached and r.limited and r.contacts == ("plate",)
+    assert o.max_force <= r.force < 0.003 * o.stiffness  # at the limit, short of what 3 mm would press
+    err = InsertionFailed("ur_right", r, 1.0, o.max_force)
+    assert err.code == "force_limit" and "reached its assembled pose but pressed 'plate' too hard" in str(err)
+
+
 def test_a_final_approach_is_straight_along_the_axis_to_the_target() -> None:
     target = np.eye(4)
     line = np.repeat(target[None], 50, axis=0)
@@ -121,6 +143,16 @@ def test_the_option_and_its_bad_value() -> None:
     assert not create_backend(opts | {"checks": "kinematic"}).services.options.check_insertion
     with pytest.raises(SimSetupError, match=r"insertion=soft: expected 'physics' or 'kinematic'"):
         create_backend(opts | {"insertion": "soft"})
+
+
+def test_a_bad_option_value_is_exit_2(tmp_path: Path) -> None:
+    program = tmp_path / "p.pl"
+    program.write_text('program "p" {\n    step "s" { print("x") }\n}\n')
+    done = subprocess.run([str(Path(sys.executable).parent / "plvm"), str(program), "--backend", "sim",
+                           "--backend-option", f"cell={CELL}", "--backend-option", f"design={DESIGN}",
+                           "--backend-option", "insertion=soft"], capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert done.stderr.strip().count("\n") == 0 and "insertion=soft" in done.stderr
 
 
 def _paper(design: str, tmp: Path, *extra: str) -> Path:
