@@ -26,8 +26,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from abilities.sim.insertion import Insertion, Solid, box_solid, simulate
+from abilities.sim.insertion import Insertion, Solid, simulate
 from abilities.sim.part_check import dh_fk_many
+from abilities.sim.shells import box_solid
 from fcm.pose import Pose
 
 if TYPE_CHECKING:

@@ -37,6 +37,7 @@ import mujoco
 import numpy as np
 import trimesh
 
+from abilities.sim.shells import is_convex, near, prisms, tri_boxes
 from planning.tool_matching import PRESS_FORCE_LIMIT
 
 
@@ -91,68 +92,6 @@ class Insertion:
     limited: bool
 
 
-def _tri_boxes(v: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    t = v[f]
-    return t.min(axis=1), t.max(axis=1)
-
-
-def _near(lo: np.ndarray, hi: np.ndarray, box: tuple[np.ndarray, np.ndarray], grow: float) -> np.ndarray:
-    return np.all(lo <= box[1] + grow, axis=1) & np.all(hi >= box[0] - grow, axis=1)
-
-
-def prisms(mesh: trimesh.Trimesh, m: np.ndarray, keep: np.ndarray, depth: float) -> list[np.ndarray]:
-    """The triangles `keep` (mask) of `mesh` placed at `m` (4x4), each extruded `depth` [m]
-    against its outward normal: one vertex array (cell frame [m]) per prism. A flat face of
-    the mesh (`facets`) that is a convex polygon with all its triangles kept is one prism."""
-    v = np.asarray(mesh.vertices) @ m[:3, :3].T + m[:3, 3]
-    n = np.asarray(mesh.face_normals) @ m[:3, :3].T
-    f = np.asarray(mesh.faces)
-    area = np.asarray(mesh.area_faces)
-    todo = keep & (area > 1e-10)
-    out = []
-    normals = np.asarray(mesh.facets_normal)
-    if len(normals):
-        side = np.where(np.abs(normals[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-        us = np.cross(normals, side)
-        us /= np.linalg.norm(us, axis=1)[:, None]
-        ws = np.cross(normals, us)
-    local = np.asarray(mesh.vertices)
-    for k, facet in enumerate(mesh.facets):
-        if not todo[facet].all():
-            continue
-        pts = np.unique(f[facet].ravel())
-        flat = local[pts]
-        if _polygon_area(np.column_stack([flat @ us[k], flat @ ws[k]])) <= area[facet].sum() * (1 + 1e-6):
-            top = v[pts]
-            out.append(np.vstack([top, top - depth * (normals[k] @ m[:3, :3].T)]))
-            todo[facet] = False
-    for i in np.nonzero(todo)[0]:
-        tri = v[f[i]]
-        out.append(np.vstack([tri, tri - depth * n[i]]))
-    return out
-
-
-def _polygon_area(p: np.ndarray) -> float:
-    """Area [m^2] of the convex hull of 2-D points `p` (monotone chain)."""
-    pts = sorted(map(tuple, p.tolist()))
-
-    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        h: list[tuple[float, float]] = []
-        for q in seq:
-            while len(h) >= 2 and (h[-1][0] - h[-2][0]) * (q[1] - h[-2][1]) - (h[-1][1] - h[-2][1]) * (q[0] - h[-2][0]) <= 0:
-                h.pop()
-            h.append(q)
-        return h
-
-    hull = half(pts)[:-1] + half(pts[::-1])[:-1]
-    return abs(sum(a[0] * b[1] - a[1] * b[0] for a, b in zip(hull, hull[1:] + hull[:1], strict=True))) / 2
-
-
-def is_convex(mesh: trimesh.Trimesh) -> bool:
-    """Whether `mesh` is its own convex hull (volume within 0.05 %)."""
-    return bool(mesh.is_watertight) and abs(mesh.volume) >= 0.9995 * mesh.convex_hull.volume
-
-
 def _add_mesh(spec: mujoco.MjSpec, body: mujoco.MjsBody, name: str, verts: np.ndarray, group: int,
               o: InsertionOptions) -> None:
     mesh = spec.add_mesh()
@@ -198,8 +137,8 @@ def simulate(part: str, moving: Solid, poses: np.ndarray, times: np.ndarray, tar
     regions: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for pid, s in statics.items():
         v = np.asarray(s.mesh.vertices) @ s.pose[:3, :3].T + s.pose[:3, 3]
-        lo, hi = _tri_boxes(v, np.asarray(s.mesh.faces))
-        keep = _near(lo, hi, swept, o.margin)
+        lo, hi = tri_boxes(v, np.asarray(s.mesh.faces))
+        keep = near(lo, hi, swept, o.margin)
         if not keep.any():
             continue
         regions[pid] = (lo[keep].min(axis=0), hi[keep].max(axis=0))
@@ -227,31 +166,24 @@ def simulate(part: str, moving: Solid, poses: np.ndarray, times: np.ndarray, tar
     radius = float(np.max(np.linalg.norm(np.asarray(moving.mesh.vertices) - center, axis=1)))
     inertia = o.mass * max(radius / 2, 0.01) ** 2
     body.mass, body.inertia, body.explicitinertial = o.mass, [inertia] * 3, True
-    local = moving.mesh.copy().apply_translation(-center)
     shift = np.eye(4)
     shift[:3, 3] = -center
     n_static = len(names)
-    if is_convex(local):
-        _add_mesh(spec, body, "held#0", np.asarray(local.convex_hull.vertices), 1, o)
+    if is_convex(moving.mesh):
+        _add_mesh(spec, body, "held#0", np.asarray(moving.mesh.convex_hull.vertices) - center, 1, o)
     else:
         rest = (poses[-1] @ frame)[:3, 3] - m0[:3, 3]
-        v = np.asarray(local.vertices) @ m0[:3, :3].T + m0[:3, 3]
-        lo, hi = _tri_boxes(v, np.asarray(local.faces))
+        v = (np.asarray(moving.mesh.vertices) - center) @ m0[:3, :3].T + m0[:3, 3]
+        lo, hi = tri_boxes(v, np.asarray(moving.mesh.faces))
         lo, hi = np.minimum(lo, lo + rest), np.maximum(hi, hi + rest)
-        keep = np.zeros(len(local.faces), dtype=bool)
+        keep = np.zeros(len(moving.mesh.faces), dtype=bool)
         for b in regions.values():
-            keep |= _near(lo, hi, b, o.margin)
+            keep |= near(lo, hi, b, o.margin)
         for k, verts in enumerate(prisms(moving.mesh, shift, keep, o.shell)):
             _add_mesh(spec, body, f"held#{k}", verts, 1, o)
     model = spec.compile()
     data = mujoco.MjData(model)
     return _run(part, model, data, names[:n_static], poses @ frame, times, i0, target @ frame, axis, tolerance, o)
-
-
-def box_solid(pose: np.ndarray, extents: tuple[float, float, float]) -> np.ndarray:
-    """The 8 corners (8 x 3, cell frame [m]) of a box of `extents` centred at `pose` (4x4)."""
-    c = trimesh.bounds.corners(np.array([[-e / 2 for e in extents], [e / 2 for e in extents]]))
-    return c @ pose[:3, :3].T + pose[:3, 3]
 
 
 def _quat(r: np.ndarray) -> np.ndarray:
