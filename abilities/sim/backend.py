@@ -22,7 +22,7 @@ from typing import Any
 from abilities.motion_planner import MotionPlanner
 from abilities.registry import REGISTRY, AbilityRegistry
 from abilities.sim.context import SimContext, SimSetupError, load_context, planner_options
-from abilities.sim.errors import PartCollision
+from abilities.sim.errors import PartCollision, ToolCollision
 from abilities.sim.failure import Failure, describe
 from abilities.sim.fingers import max_opening
 from abilities.sim.recording import PoseRecorder, Samplers
@@ -114,8 +114,8 @@ class SimBackend:
                 self._moving[call.id] = str(call.args["robot"])
         except Exception as e:  # the ability's failure is the call's error, reported by the VM
             completion = Completion(call.id, None, e)
-            duration = e.after if isinstance(e, MotionCollision | PartCollision) else 0.0
-            if isinstance(e, MotionCollision | PartCollision) and call.name == "execute_trajectory":
+            duration = e.after if isinstance(e, MotionCollision | PartCollision | ToolCollision) else 0.0
+            if isinstance(e, MotionCollision | PartCollision | ToolCollision) and call.name == "execute_trajectory":
                 self._moving[call.id] = str(call.args["robot"])  # moves until the collision: a cancel stops it
             if self._failure is None:
                 self._failure_call = call.id
@@ -350,7 +350,7 @@ def create_backend(options: Mapping[str, str]) -> SimBackend:
     if checks not in ("all", "kinematic"):
         raise SimSetupError(f"--backend-option checks={checks}: expected 'all' or 'kinematic'")
     sim = SimOptions() if checks == "all" else SimOptions(check_parts=False, check_support=False, check_width=False,
-                                                    check_fingers=False)
+                                                    check_fingers=False, check_tool=False)
     return SimBackend(ctx, MotionPlanner(ctx.cell, planner_options(options, ctx)), options=sim,
                       snapshot=options.get("snapshot"), output_dir=options.get("output_dir"), video=video)
 

@@ -8,6 +8,7 @@ from abilities.sim.fingers import FingerHit
 from abilities.sim.motion_check import Contact
 from abilities.sim.part_check import PartHit
 from abilities.sim.settle import Unsettled
+from abilities.sim.tool_check import BODY, ToolHit
 
 
 class SimError(RuntimeError):
@@ -49,6 +50,25 @@ class PartCollision(SimError):
         self.after = hit.last_free
         self.time = time
         self.pairs = ((hit.part, hit.other),)
+
+
+class ToolCollision(SimError):
+    """The tool of `robot` (a finger link or its body) would penetrate `other` (a part id or
+    `jig <id>`) `after` [s] into its trajectory (at simulated `time` [s]) by about `depth` [m]
+    (`abilities.sim.tool_check`); `pairs` is ((tool, other),). The robot stopped at the last
+    instant found free."""
+
+    code = "collision"
+
+    def __init__(self, robot: str, hit: ToolHit, time: float) -> None:
+        link = f"tool '{hit.tool}'" if hit.link == BODY else f"finger '{hit.link}' of tool '{hit.tool}'"
+        other = hit.other if hit.other.startswith("jig ") else f"part '{hit.other}'"
+        super().__init__("execute_trajectory", f"{link} on robot '{robot}' penetrates {other} by {hit.depth * 1000:.1f} mm "
+                         f"{hit.after:.3f} s into its trajectory (t = {time:.3f} s); it stopped there")
+        self.robot, self.tool, self.link, self.other, self.depth = robot, hit.tool, hit.link, hit.other, hit.depth
+        self.after = hit.last_free
+        self.time = time
+        self.pairs = ((hit.tool, hit.other.removeprefix("jig ")),)
 
 
 class Unsupported(SimError):

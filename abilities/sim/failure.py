@@ -23,7 +23,7 @@ import numpy as np
 from abilities.motion_planner import MotionPlanner
 from abilities.motion_planner.errors import GoalInCollision, NoPlan, StartInCollision, Unreachable
 from abilities.motion_planner.ik import ik_solutions, ur_ik
-from abilities.sim.errors import FingerCollision, MotionCollision, PartCollision
+from abilities.sim.errors import FingerCollision, MotionCollision, PartCollision, ToolCollision
 from abilities.sim.render import CameraView, framing_view, free_camera, renderer
 from abilities.sim.scene import CellScene
 from fcm.pose import Pose
@@ -81,7 +81,7 @@ def describe(error: BaseException, ability: str, t: float, planner: MotionPlanne
         target = error.target
     elif isinstance(error, GoalInCollision):
         pairs, joints = error.pairs, tuple(error.q_goal)
-    elif isinstance(error, StartInCollision | MotionCollision | PartCollision | FingerCollision):
+    elif isinstance(error, StartInCollision | MotionCollision | PartCollision | FingerCollision | ToolCollision):
         pairs = tuple(error.pairs)
     return Failure(time=t, ability=ability, message=str(error), kind=type(error).__name__,
                    robot=robot if isinstance(robot, str) else None, target=target, pairs=pairs, joints=joints)

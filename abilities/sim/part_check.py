@@ -246,7 +246,16 @@ def dh_fk_many(q: np.ndarray, dh: DH = UR5E_DH) -> np.ndarray:
 
 def held_part_hit(services: SimServices, robot: str, times: np.ndarray, positions: np.ndarray, t: float) -> PartHit | None:
     """The first penetration of the part `robot` holds, moved by the trajectory (`times` [s]
-    from `t`, `positions` N x 6 [rad]), against every part standing still in the cell."""
+    from `t`, `positions` N x 6 [rad]), against every part standing still in the cell and
+    every part another robot carries at the same simulated time (`carried.py`; checked on
+    the relative motion, with no final-approach allowance)."""
+    from abilities.sim.carried import (  # carried imports this module
+        carried_poses,
+        near_box,
+        relative,
+        step_bound,
+    )
+
     twin = services.twin
     held = [p for p in twin.parts.values() if p.robot == robot]
     if not held:
@@ -255,11 +264,22 @@ def held_part_hit(services: SimServices, robot: str, times: np.ndarray, position
     kin = twin.kin[robot]
     flanges = kin.base @ dh_fk_many(positions)
     others = {pid: twin.part_pose(pid, t).matrix() for pid, p in twin.parts.items() if p.robot is None}
+    moving = carried_poses(twin, robot, t + np.asarray(times, dtype=float))
+    options = services.options.parts
     for p in held:
         poses = flanges @ p.offset.matrix()
         dirs = [np.asarray(d, dtype=float) for d in services.ctx.insertion_directions(p.id)]
         final = (services.ctx.part_assembly_pose(p.id).matrix(), dirs)
-        hit = check_motion(geo, p.id, poses, times, others, final, services.options.parts)
+        hit = check_motion(geo, p.id, poses, times, others, final, options)
         if hit is not None:
             return hit
+        radius = geo.solid(p.id).radius
+        for k, mk in moving.items():
+            rel = relative(poses, mk)  # the held part in the carried part's frame
+            lo, hi = geo.solid(k).mesh.bounds
+            if not near_box(rel, radius, lo, hi, options.deviation + step_bound(rel, radius)).any():
+                continue
+            hit = check_motion(geo, p.id, rel, times, {k: np.eye(4)}, None, options)
+            if hit is not None:
+                return hit
     return None

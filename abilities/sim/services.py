@@ -28,11 +28,12 @@ from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.trajectory import time_parametrize
 from abilities.registry import REGISTRY, AbilityRegistry, did_you_mean
 from abilities.sim.context import SimContext, SimSetupError, UnknownName
-from abilities.sim.errors import MotionCollision, PartCollision, SimError
+from abilities.sim.errors import MotionCollision, PartCollision, SimError, ToolCollision
 from abilities.sim.frames import FrameServices
 from abilities.sim.motion_check import first_contact
 from abilities.sim.part_check import PartCheckOptions, PartGeometry, held_part_hit
 from abilities.sim.settle import SettleOptions
+from abilities.sim.tool_check import tool_hit
 from abilities.sim.tools import ToolServices
 from abilities.sim.twin import PartInstance, TwinState
 from fcm.cell import JIG_STAND_IN, Tool
@@ -55,7 +56,9 @@ class SimOptions:
     options `settle`). `check_width`: the part's width between the fingers at a grasp must
     fit the stroke (`grasp_check.py`). `check_fingers`: the 2F-85's finger links closed to
     that width must not penetrate other parts or the jigs (`jig_box` [m], the planner's
-    stand-in box under each jig pose), nor the grasped part outside the pads (`fingers.py`). `screw_angle` [rad]: a screw is driven only with the
+    stand-in box under each jig pose), nor the grasped part outside the pads (`fingers.py`).
+    `check_tool`: the tool and its fingers (open, or closed on the held part) swept along every
+    trajectory against every part present and the jigs (`tool_check.py`). `screw_angle` [rad]: a screw is driven only with the
     bit's axis (TCP +z) this close to the hole's (+z into the hole)."""
 
     grasp_tolerance: float = 0.02
@@ -69,6 +72,7 @@ class SimOptions:
     check_support: bool = True
     check_width: bool = True
     check_fingers: bool = True
+    check_tool: bool = True
     jig_box: tuple[float, float, float] = JIG_STAND_IN
     screw_angle: float = 0.035
     settle: SettleOptions = field(default_factory=SettleOptions)
@@ -246,6 +250,12 @@ class SimServices(ToolServices, FrameServices):
                 keep = max(1, int(np.searchsorted(times, part_hit.last_free, side="right")))
                 self.twin.start_motion(robot, t, times[:keep], positions[:keep])
                 raise PartCollision(robot, part_hit, t + part_hit.after)
+        if self.options.check_tool:
+            thit = tool_hit(self, robot, times, positions, t)
+            if thit is not None:
+                keep = max(1, int(np.searchsorted(times, thit.last_free, side="right")))
+                self.twin.start_motion(robot, t, times[:keep], positions[:keep])
+                raise ToolCollision(robot, thit, t + thit.after)
         end = self.twin.start_motion(robot, t, times, positions)
         return None, end - t
 

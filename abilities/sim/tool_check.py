@@ -1,0 +1,304 @@
+"""The tool and its fingers checked along every motion against every part present and the jigs.
+
+Before a trajectory runs, the robot's tool is swept along it, with the held-part check's
+exact test (`part_check.py`: straight translations within `PartCheckOptions.deviation` of
+the real motion, each tested by its start pose, its swept volume and segment queries, so
+nothing is jumped). The tool is, in the flange frame [m]:
+
+* a Robotiq 2F-85 without a mesh of its own: its body (the URDF's `base_link_inertia`) and
+  its ten finger links posed by `fingers.py` (turned so they close along the TCP y, the grasp
+  convention) at their real opening: fully open (`fingers.max_opening`, 86 mm) while the
+  gripper holds nothing, closed to the grasp width (`TwinState.finger_width`) while it holds a
+  part;
+* any other tool: the motion planner's shapes of it (`collision.tool_shapes`: its mesh, or the
+  screwdriver's cylinder that stops `SCREWDRIVER_CLEARANCE` short of the TCP).
+
+Obstacles: every part no robot holds (the design's meshes shrunk by its penetration
+tolerance, as in the held-part check), every part another robot carries at the same
+simulated time (`carried.py`, checked on the relative motion), and the jigs' stand-in boxes
+(`SimOptions.jig_box` under each jig pose, the planner's). The tool is not shrunk. The part
+the robot holds is not an obstacle (it moves with the fingers; their contact was checked at
+the grasp, `fingers.py`). Allowed, on the finger links only:
+
+* the **grasp part** while the gripper holds nothing: a free part whose bounding box (grown
+  by `grasp_tolerance`) holds the TCP at the trajectory's start (leaving after a release) or
+  end (coming to a grasp), on segments at that end's orientation (`at_angle`) that run along
+  the TCP z (`direction_angle`), i.e. the straight approach and retreat;
+* the held part's **mates** (a design joint between them) on the held part's final approach
+  (the held-part check's: a segment ending at its assembled pose, along its insertion
+  direction).
+
+Anything else is a `ToolHit` naming the link (a finger link, or the tool id for its body), the
+other object (a part id or `jig <id>`), the depth [m] and the time into the trajectory.
+Samples whose bounding sphere (the tool's reach from the flange) stays clear of an
+obstacle's box by more than the motion's largest step plus `deviation` are not cut into
+segments against it; segments are tested per link only where their boxes meet.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import TYPE_CHECKING
+
+import fcl
+import numpy as np
+import trimesh
+
+from abilities.motion_planner.collision import bvh_mesh, tool_shapes
+from abilities.sim.carried import carried_poses, near_box, relative, step_bound
+from abilities.sim.fingers import base_mesh, finger_meshes, max_opening, mount
+from abilities.sim.part_check import (
+    PartCheckOptions,
+    _box,
+    _is_final,
+    _meets,
+    _Solid,
+    dh_fk_many,
+    segments,
+)
+from abilities.sim.twin import PartInstance
+from fcm.cell import Cell, Tool
+from planning.sweep import overlap_depth
+
+if TYPE_CHECKING:
+    from abilities.sim.services import SimServices
+
+_Final = tuple[np.ndarray, Sequence[np.ndarray]]
+
+BODY = "body"
+"""The link name of a tool's body (not a finger)."""
+
+
+@dataclass(frozen=True)
+class ToolHit:
+    """`link` of `tool` penetrates `other` (a part id or `jig <id>`) by about `depth` [m] at
+    `after` [s] into the trajectory; `last_free` [s] is the last instant found free."""
+
+    tool: str
+    link: str
+    other: str
+    depth: float
+    after: float
+    last_free: float
+
+
+@dataclass(frozen=True)
+class _Obstacle:
+    solid: _Solid
+    mesh: trimesh.Trimesh  # unshrunk, in the obstacle's frame, for the depth
+    pose: np.ndarray  # 4x4 in the frame the motion is given in (identity for a moving part)
+    fingers_may_touch: bool = False  # a grasp part or a mate on the final approach
+    mate: bool = False
+
+
+def is_2f85(tool: Tool) -> bool:
+    """Whether `tool` is drawn and checked as a Robotiq 2F-85 (no own mesh, model 2F/Robotiq)."""
+    model = tool.model.lower().replace("-", "_")
+    return tool.kind == "gripper" and not tool.mesh and ("2f" in model or "robotiq" in model)
+
+
+@lru_cache(maxsize=16)
+def _gripper_solids(tcp: tuple[float, ...], width: float) -> tuple[tuple[str, _Solid], ...]:
+    m = np.asarray(tcp).reshape(4, 4)
+    links = [(BODY, base_mesh().copy().apply_transform(mount(m)))]
+    links += sorted(finger_meshes(width, m).items())
+    return tuple((k, _Solid(v)) for k, v in links)
+
+
+_SHAPES: dict[tuple[int, str], tuple[tuple[str, _Solid], ...]] = {}
+
+
+def _shape_solids(cell: Cell, tool: Tool) -> tuple[tuple[str, _Solid], ...]:
+    key = (id(cell), tool.id)
+    if key not in _SHAPES:
+        meshes = []
+        for s in tool_shapes(cell, tool):
+            g = s.geometry
+            if isinstance(g, fcl.Cylinder):
+                m = trimesh.creation.cylinder(radius=g.radius, height=g.lz, sections=32)
+            elif isinstance(g, fcl.Box):
+                m = trimesh.creation.box(extents=np.asarray(g.side))
+            else:
+                m = bvh_mesh(g).copy()
+            meshes.append(m.apply_transform(s.local))
+        merged = trimesh.util.concatenate(meshes)
+        _SHAPES[key] = ((BODY, _Solid(merged)),)
+    return _SHAPES[key]
+
+
+def tool_links(services: SimServices, tool: Tool, holding: bool) -> tuple[tuple[str, _Solid], ...]:
+    """The tool's links as solids in the flange frame at its opening (see the module docstring)."""
+    if is_2f85(tool):
+        width = services.twin.finger_width.get(tool.id, max_opening()) if holding else max_opening()
+        tcp = tuple(float(v) for v in tool.tcp.matrix().ravel())
+        return _gripper_solids(tcp, round(min(width, max_opening()), 6))
+    return _shape_solids(services.ctx.cell, tool)
+
+
+def tool_hit(services: SimServices, robot: str, times: np.ndarray, positions: np.ndarray, t: float) -> ToolHit | None:
+    """The first penetration of `robot`'s tool moved by the trajectory (`times` [s] from `t`,
+    `positions` N x 6 [rad]) into a part present or a jig, or None."""
+    twin, cell = services.twin, services.ctx.cell
+    tool_id = cell.robot(robot).tool
+    if tool_id is None:
+        return None
+    tool = cell.tool(tool_id)
+    held = [p for p in twin.parts.values() if p.robot == robot]
+    links = tool_links(services, tool, bool(held))
+    flanges = twin.kin[robot].base @ dh_fk_many(positions)
+    options = services.options.parts
+    geo = services.part_geometry()
+    radius = max(s.radius for _, s in links)
+
+    grasp = _grasp_parts(services, tool, flanges, t) if not held else set()
+    mates = {k for p in held for k in twin.parts if frozenset((p.id, k)) in geo.mates}
+    obstacles: dict[str, _Obstacle] = {}
+    for pid, p in twin.parts.items():
+        if p.robot is None:
+            obstacles[pid] = _Obstacle(geo.solid(pid), geo._local[pid], twin.part_pose(pid, t).matrix(),
+                                       pid in grasp, pid in mates)
+    jb = services.options.jig_box
+    jig = _jig_solid(tuple(jb))
+    for j in cell.jigs:
+        pose = j.pose.matrix() @ np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -jb[2] / 2], [0, 0, 0, 1.0]])
+        obstacles[f"jig {j.id}"] = _Obstacle(jig, jig.mesh, pose)
+    finals = _finals(services, held)
+    margin = options.deviation + step_bound(flanges, radius)
+    static = {k: o for k, o in obstacles.items() if near_box(flanges, radius, *_box(o.solid.corners, o.pose), margin).any()}
+    hit = _sweep(tool.id, links, flanges, times, static, finals, _ends(tool, flanges), options)
+    if hit is not None:
+        return hit
+    for pid, mk in carried_poses(twin, robot, t + np.asarray(times, dtype=float)).items():
+        rel = relative(flanges, mk)
+        lo, hi = geo.solid(pid).mesh.bounds
+        if not near_box(rel, radius, lo, hi, options.deviation + step_bound(rel, radius)).any():
+            continue
+        moving = {pid: _Obstacle(geo.solid(pid), geo._local[pid], np.eye(4))}
+        hit = _sweep(tool.id, links, rel, times, moving, [], [], options)
+        if hit is not None:
+            return hit
+    return None
+
+
+@lru_cache(maxsize=4)
+def _jig_solid(size: tuple[float, float, float]) -> _Solid:
+    """The jigs' stand-in box [m], centred on its frame (built once per size)."""
+    return _Solid(trimesh.creation.box(extents=size))
+
+
+def _grasp_parts(services: SimServices, tool: Tool, flanges: np.ndarray, t: float) -> set[str]:
+    """Free parts whose bounding box, grown by `grasp_tolerance`, holds the TCP at the start
+    or the end of the motion (as `SimServices.grasp_contacts` allows them to the planner)."""
+    tcp = tool.tcp.matrix()
+    ends = np.stack([flanges[0] @ tcp[:, 3], flanges[-1] @ tcp[:, 3]])  # homogeneous TCP points, cell frame
+    out = set()
+    for pid, p in services.twin.parts.items():
+        if p.robot is not None:
+            continue
+        lo, hi = services.part_mesh(pid).bounds
+        local = (ends @ np.linalg.inv(services.twin.part_pose(pid, t).matrix()).T)[:, :3]
+        gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi)), axis=1)
+        if float(np.min(gap)) <= services.options.grasp_tolerance:
+            out.add(pid)
+    return out
+
+
+def _ends(tool: Tool, flanges: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The motion's start and end flange rotations with the TCP z there (cell frame)."""
+    z = tool.tcp.matrix()[:3, 2]
+    return [(flanges[i][:3, :3], flanges[i][:3, :3] @ z) for i in (0, -1)]
+
+
+def _finals(services: SimServices, held: Sequence[PartInstance]) -> list[tuple[np.ndarray, _Final]]:
+    """Per held part: its pose in the flange frame, its assembled pose and insertion directions."""
+    out = []
+    for p in held:
+        dirs = [np.asarray(d, dtype=float) for d in services.ctx.insertion_directions(p.id)]
+        out.append((p.offset.matrix(), (services.ctx.part_assembly_pose(p.id).matrix(), dirs)))
+    return out
+
+
+def _straight_end(m0: np.ndarray, m1: np.ndarray, ends: Sequence[tuple[np.ndarray, np.ndarray]],
+                  o: PartCheckOptions) -> bool:
+    """Whether the segment m0 -> m1 (flange poses) keeps the orientation of the motion's start
+    or end and runs along the TCP z there (either sense): the straight approach or retreat."""
+    d = m1[:3, 3] - m0[:3, 3]
+    ln = float(np.linalg.norm(d))
+    for rot, z in ends:
+        turned = max(_angle(rot.T @ m0[:3, :3]), _angle(rot.T @ m1[:3, :3]))
+        if turned <= o.at_angle and (ln == 0 or abs(float(np.dot(d / ln, z))) >= np.cos(o.direction_angle)):
+            return True
+    return False
+
+
+def _angle(r: np.ndarray) -> float:
+    return float(np.arccos(np.clip((np.trace(r) - 1) / 2, -1.0, 1.0)))
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Index ranges [i, j] of the runs of `mask`, each grown by one sample on both sides."""
+    n, out = len(mask), []
+    idx = np.flatnonzero(mask)
+    if not len(idx):
+        return out
+    breaks = np.flatnonzero(np.diff(idx) > 1)
+    starts, ends = np.concatenate([[idx[0]], idx[breaks + 1]]), np.concatenate([idx[breaks], [idx[-1]]])
+    for a, b in zip(starts, ends, strict=True):
+        out.append((max(0, int(a) - 1), min(n - 1, int(b) + 1)))
+    return out
+
+
+def _sweep(tool: str, links: Sequence[tuple[str, _Solid]], poses: np.ndarray, times: np.ndarray,
+           obstacles: Mapping[str, _Obstacle], finals: Sequence[tuple[np.ndarray, _Final]],
+           ends: Sequence[tuple[np.ndarray, np.ndarray]], options: PartCheckOptions) -> ToolHit | None:
+    """The first hit of the tool (`links`, flange frame) moved through `poses` (N x 4 x 4, in
+    the obstacles' frame) on `obstacles` (poses in that frame; identity for a moving one)."""
+    if not obstacles:
+        return None
+    radius = max(s.radius for _, s in links)
+    margin = options.deviation + step_bound(poses, radius)
+    boxes = {k: _box(o.solid.corners, o.pose) for k, o in obstacles.items()}
+    mask = np.zeros(len(poses), dtype=bool)
+    for lo, hi in boxes.values():
+        mask |= near_box(poses, radius, lo, hi, margin)
+    for i0, i1 in _runs(mask):
+        keep = [i0 + k for k in segments(poses[i0:i1 + 1], radius, options.deviation)]
+        for a, b in zip(keep, [*keep[1:], keep[-1]], strict=True):
+            m0, m1 = poses[a], poses[b]
+            step = m0[:3, :3].T @ (m1[:3, 3] - m0[:3, 3])
+            length = float(np.linalg.norm(step))
+            w = step / length if length > 0 else np.array([0.0, 0.0, 1.0])
+            inv0 = np.linalg.inv(m0)
+            approach = bool(ends) and _straight_end(m0, m1, ends, options)
+            final = any(_is_final(m0 @ off, m1 @ off, f, options) for off, f in finals)
+            for name, link in links:
+                lo0, hi0 = _box(link.corners, m0)
+                lo1, hi1 = _box(link.corners, m1)
+                lo, hi = np.minimum(lo0, lo1) - options.deviation, np.maximum(hi0, hi1) + options.deviation
+                for k, o in obstacles.items():
+                    blo, bhi = boxes[k]
+                    if np.any(lo > bhi) or np.any(blo > hi):
+                        continue
+                    if name != BODY and ((o.fingers_may_touch and approach) or (o.mate and final)):
+                        continue
+                    if _meets(link, o.solid, inv0 @ o.pose, w, length):
+                        return _locate(tool, name, link, k, o, poses, times, a, b)
+    return None
+
+
+def _locate(tool: str, name: str, link: _Solid, other: str, o: _Obstacle, poses: np.ndarray, times: np.ndarray,
+            a: int, b: int) -> ToolHit:
+    """Time and depth of a hit in the segment a..b, as `part_check._locate` finds them."""
+    req = fcl.CollisionRequest(num_max_contacts=16, enable_contact=True)
+    first, fallback = a, 0.0
+    for i in range(a, b + 1):
+        res = fcl.CollisionResult()
+        if fcl.collide(link.at(poses[i]), o.solid.at(o.pose), req, res):
+            first, fallback = i, max((c.penetration_depth for c in res.contacts), default=0.0)
+            break
+    idx = sorted({first, *np.linspace(a, b, min(24, b - a + 1)).round().astype(int).tolist()})
+    placed = o.mesh.copy().apply_transform(o.pose)
+    depth = max(overlap_depth(link.mesh.copy().apply_transform(poses[i]), placed, fallback) for i in idx)
+    return ToolHit(tool, name, other, depth, float(times[first]), float(times[max(a, first - 1)]))
