@@ -273,6 +273,7 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Solid]], poses: np.ndarray, ti
             inv0 = np.linalg.inv(m0)
             approach = bool(ends) and _straight_end(m0, m1, ends, options)
             final = any(_is_final(m0 @ off, m1 @ off, f, options) for off, f in finals)
+            hits = []
             for name, link in links:
                 lo0, hi0 = _box(link.corners, m0)
                 lo1, hi1 = _box(link.corners, m1)
@@ -284,7 +285,9 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Solid]], poses: np.ndarray, ti
                     if name != BODY and ((o.fingers_may_touch and approach) or (o.mate and final)):
                         continue
                     if _meets(link, o.solid, inv0 @ o.pose, w, length):
-                        return _locate(tool, name, link, k, o, poses, times, a, b)
+                        hits.append(_locate(tool, name, link, k, o, poses, times, a, b))
+            if hits:  # the earliest contact of the segment, the deepest at that instant
+                return min(hits, key=lambda h: (h.after, -h.depth))
     return None
 
 
