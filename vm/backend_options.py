@@ -31,7 +31,7 @@ BACKEND_OPTIONS: dict[str, dict[str, str]] = {
         "snapshot": "PNG of the twin as the run left it, written when plvm closes the backend",
         "seed": "run seed of the motion planner (as plvm --seed)",
         "video": "MP4 file: the twin recorded at 30 fps of simulated time (docs/run_report.md)",
-        "checks": "'all' (default) or 'kinematic': without the held-part, support and grasp-width checks (docs/sim.md)",
+        "checks": "'all' (default) or 'kinematic': without the held-part, support, grasp-width, finger and tool checks (docs/sim.md)",
     },
 }
 """Backend name -> its option keys with a one-line help each."""
