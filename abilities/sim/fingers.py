@@ -30,7 +30,7 @@ import numpy as np
 import pinocchio as pin
 import trimesh
 
-from abilities.motion_planner.collision import load_mesh
+from abilities.motion_planner.collision import load_mesh, robotiq_mount
 from planning.sweep import overlap_depth
 
 PADS = ("left_inner_finger_pad", "right_inner_finger_pad")
@@ -39,8 +39,6 @@ PAD_HALF_THICKNESS = 0.003175
 """Half the pad box's thickness across the closing direction [m] (URDF)."""
 Q_MAX = 0.8
 """`finger_joint` upper limit [rad] (URDF): fully closed."""
-TURN = np.array([[0.0, -1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
-"""A quarter turn about z: the URDF's closing axis x onto y."""
 
 
 @dataclass(frozen=True)
@@ -87,10 +85,17 @@ def link_poses(q: float) -> dict[str, np.ndarray]:
     return out
 
 
+@cache
 def base_mesh() -> trimesh.Trimesh:
-    """The gripper's body without the fingers, in the flange frame [m] (URDF base frame)."""
-    _, _, local = _model()
-    return local["base_link_inertia"]
+    """The gripper's body without the fingers, in the URDF base frame [m] (its geometry
+    placed by the URDF's fixed `base_link_to_base_link_inertia`, a quarter turn about z;
+    `mount` puts that frame on the flange). Shared: copy before changing it."""
+    model, geom, local = _model()
+    data, gdata = model.createData(), pin.GeometryData(geom)
+    pin.framesForwardKinematics(model, data, _joints(0.0))
+    pin.updateGeometryPlacements(model, data, geom, gdata)
+    i = next(i for i, go in enumerate(geom.geometryObjects) if model.frames[go.parentFrame].name == "base_link_inertia")
+    return local["base_link_inertia"].copy().apply_transform(gdata.oMg[i].homogeneous)
 
 
 def link_mesh(link: str) -> trimesh.Trimesh:
@@ -100,10 +105,9 @@ def link_mesh(link: str) -> trimesh.Trimesh:
 
 def mount(tcp: np.ndarray) -> np.ndarray:
     """The URDF base frame in the flange frame: turned so the fingers close along the TCP's
-    y (`tcp`, 4x4, the TCP in the flange frame), the flange origin kept."""
-    m = np.eye(4)
-    m[:3, :3] = tcp[:3, :3]
-    return m @ TURN
+    y (`tcp`, 4x4, the TCP in the flange frame), the flange origin kept (the motion
+    planner's placement of its model, `collision.robotiq_mount`)."""
+    return robotiq_mount(tcp)
 
 
 def finger_poses(width: float, tcp: np.ndarray) -> dict[str, np.ndarray]:

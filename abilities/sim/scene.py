@@ -134,7 +134,8 @@ def _add_tool(spec: mujoco.MjSpec, cell: Cell, tool: Tool, flange: mujoco.MjsBod
         return
     model = tool.model.lower().replace("-", "_")
     if tool.kind == "gripper" and ("2f" in model or "robotiq" in model):
-        name = _add_trimesh(spec, f"tool_{tool.id}", fingers.base_mesh())
+        body_mesh = fingers.base_mesh().copy().apply_transform(fingers.mount(tool.tcp.matrix()))
+        name = _add_trimesh(spec, f"tool_{tool.id}", body_mesh)
         flange.add_geom(name=f"tool/{tool.id}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=name, rgba=rgba)
         for link, pose in fingers.finger_poses(fingers.max_opening(), tool.tcp.matrix()).items():
             # one body per finger link, placed by `CellScene.set_fingers` (kinematic, no joint)

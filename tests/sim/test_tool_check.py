@@ -155,3 +155,25 @@ def test_held_parts_crossing_in_parallel_fail_naming_both() -> None:
     assert isinstance(err, PartCollision) and (err.part, err.other) == ("B", "A") and err.pairs == (("B", "A"),)
     assert "part 'B' held by robot 'ur_left' penetrates part 'A'" in str(err)
     assert float(ts[free]) - 1e-6 <= err.after and err.after + 0.002 <= float(ts[deep]) + 1e-6  # 500 Hz samples
+
+
+def test_the_planners_gripper_is_the_twins_open_gripper() -> None:
+    """The motion planner's 2F-85 (one merged mesh, placed by its shape) is, vertex for
+    vertex, the twin's body and finger links fully open on the flange: its fingers close
+    along the TCP y like the grasps (the URDF's own closing axis is its base x)."""
+    from abilities.motion_planner.collision import bvh_mesh, tool_shapes
+    from abilities.sim.context import load_context
+    from abilities.sim.fingers import base_mesh, mount
+
+    cell = load_context({"cell": str(CELL), "design": str(DESIGN)}).cell
+    tool = cell.tool("gripper")
+    (shape,) = tool_shapes(cell, tool)
+    planner = bvh_mesh(shape.geometry).copy().apply_transform(shape.local)
+    twin = [base_mesh().copy().apply_transform(mount(tool.tcp.matrix())),
+            *finger_meshes(max_opening(), tool.tcp.matrix()).values()]
+    ours = np.unique(np.round(np.vstack([m.vertices for m in twin]), 7), axis=0)
+    theirs = np.unique(np.round(np.asarray(planner.vertices), 7), axis=0)
+    assert ours.shape == theirs.shape and np.allclose(ours, theirs, atol=1e-6)
+    # the pads (the innermost geometry at the TCP's height) lie on the TCP y axis, 43 mm out
+    near_tcp = theirs[np.abs(theirs[:, 2] - 0.14) < 0.005]
+    assert np.ptp(near_tcp[:, 1]) > 0.09 and np.ptp(near_tcp[:, 0]) < 0.03
