@@ -2,8 +2,7 @@
 
 Meshes are loaded with trimesh (in metres after `scale`) and cached per file and scale.
 Tools: the Robotiq 2F-85 from airo-models (every collision geometry at the open finger
-position, merged into one mesh, turned on the flange so the fingers close along the TCP y,
-`robotiq_mount`); a screwdriver without a mesh is a
+position, merged into one mesh in the flange frame); a screwdriver without a mesh is a
 cylinder along the flange +z from the flange to `SCREWDRIVER_CLEARANCE` short of the TCP.
 """
 
@@ -79,8 +78,7 @@ def mesh_bvh(path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> 
 
 @cache
 def robotiq_2f85_mesh() -> trimesh.Trimesh:
-    """The Robotiq 2F-85 collision geometry (open) in its URDF base frame [m] (`robotiq_mount`
-    places it on the flange)."""
+    """The Robotiq 2F-85 collision geometry (open) in its base frame = the flange frame [m]."""
     urdf = airo_models.get_urdf_path("robotiq_2f_85")
     model = pin.buildModelFromUrdf(urdf)
     geom = pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(Path(urdf).parent)])
@@ -101,19 +99,6 @@ def robotiq_2f85_mesh() -> trimesh.Trimesh:
     return merged
 
 
-ROBOTIQ_TURN = np.array([[0.0, -1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
-"""A quarter turn about z: the URDF's closing axis (its base x) onto y."""
-
-
-def robotiq_mount(tcp: np.ndarray) -> np.ndarray:
-    """The 2F-85's URDF base frame in the flange frame: turned so its fingers close along the
-    TCP's y (`planning.physical.FINGER_AXIS`, the grasps' convention; `tcp`, 4x4, the TCP in
-    the flange frame), the flange origin kept. The URDF itself closes along its base x."""
-    m = np.eye(4)
-    m[:3, :3] = tcp[:3, :3]
-    return m @ ROBOTIQ_TURN
-
-
 def tool_shapes(cell: Cell, tool: Tool) -> list[Shape]:
     """Collision shapes of a mounted tool, in the flange frame."""
     if tool.mesh:
@@ -121,7 +106,7 @@ def tool_shapes(cell: Cell, tool: Tool) -> list[Shape]:
         return [Shape(mesh_bvh(str((base / tool.mesh).resolve())), np.eye(4))]
     name = tool.model.lower().replace("-", "_")
     if tool.kind == "gripper" and ("2f" in name or "robotiq" in name):
-        return [Shape(_robotiq_bvh(), robotiq_mount(tool.tcp.matrix()))]
+        return [Shape(_robotiq_bvh(), np.eye(4))]
     tcp = np.asarray(tool.tcp.position)
     length = max(float(np.linalg.norm(tcp)) - SCREWDRIVER_CLEARANCE, 0.02)
     axis = tcp / np.linalg.norm(tcp) if np.linalg.norm(tcp) > 1e-9 else np.array([0.0, 0.0, 1.0])

@@ -53,16 +53,18 @@ def _placed(backend: SimBackend, part: str, pose: Pose) -> trimesh.Trimesh:
 
 
 def _approach(backend: SimBackend, call: Caller, gap: float) -> tuple[list[list[float]], Pose]:
-    """A and B spawned, B moved parallel beside A with its face `gap` [m] from A's +y face;
-    ur_right's TCP 60 mm above A's grasp; returns the planned straight approach down to it."""
+    """A and B spawned, ur_right's TCP 60 mm above A's grasp, the straight approach down to it
+    planned; then (a program planned on a stale cell state) B moved parallel beside A, its
+    face `gap` [m] from A's +y face. Returns the approach."""
     call("spawn_part", part="A", jig="jig_a")
     call("spawn_part", part="B", jig="jig_b")
     a = backend.part_poses()["A"]
-    backend.services.twin.parts["B"].pose = a * Pose.translation(0, 0.040 + gap, 0)
     tcp = a * GRASP
     traj = call("plan_trajectory", state=call("get_cell_state"), robot="ur_right", target=Pose.translation(0, 0, 0.06) * tcp)
     call("execute_trajectory", robot="ur_right", trajectory=traj)
-    return call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=tcp), tcp
+    approach = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=tcp)
+    backend.services.twin.parts["B"].pose = a * Pose.translation(0, 0.040 + gap, 0)
+    return approach, tcp
 
 
 def _open_fingers(backend: SimBackend, q: list[float]) -> dict[str, trimesh.Trimesh]:
@@ -73,9 +75,9 @@ def _open_fingers(backend: SimBackend, q: list[float]) -> dict[str, trimesh.Trim
 
 
 def test_open_fingers_sweeping_through_a_neighbour_fail_naming_it(backend: SimBackend, call: Caller) -> None:
-    """B 10 mm beside A: the TCP's path down to A's grasp is free (the planner plans it with
-    its own gripper model), but the open fingers (86 mm between the pads, up to 74 mm off the
-    TCP along y) come down through B."""
+    """B 10 mm beside A: the TCP's path down to A's grasp is free (B's near face is 30 mm off
+    the TCP), but the open fingers (86 mm between the pads, up to 74 mm off the TCP along y)
+    come down through B."""
     approach, tcp = _approach(backend, call, 0.010)
     b = _placed(backend, "B", backend.part_poses()["B"])
     assert not b.contains([tcp.position])[0]
@@ -157,23 +159,21 @@ def test_held_parts_crossing_in_parallel_fail_naming_both() -> None:
     assert float(ts[free]) - 1e-6 <= err.after and err.after + 0.002 <= float(ts[deep]) + 1e-6  # 500 Hz samples
 
 
-def test_the_planners_gripper_is_the_twins_open_gripper() -> None:
-    """The motion planner's 2F-85 (one merged mesh, placed by its shape) is, vertex for
-    vertex, the twin's body and finger links fully open on the flange: its fingers close
-    along the TCP y like the grasps (the URDF's own closing axis is its base x)."""
-    from abilities.motion_planner.collision import bvh_mesh, tool_shapes
-    from abilities.sim.context import load_context
+def test_the_twins_open_gripper_is_the_planners_model_turned() -> None:
+    """The twin's body and finger links fully open are, vertex for vertex, the motion
+    planner's 2F-85 (the URDF's collision geometry merged in its base frame) turned a quarter
+    turn about the flange z (`fingers.mount`): the same URDF, the fingers closing along the TCP
+    y (the grasps') where the planner's close along the flange x."""
+    from abilities.motion_planner.collision import robotiq_2f85_mesh
     from abilities.sim.fingers import base_mesh, mount
 
-    cell = load_context({"cell": str(CELL), "design": str(DESIGN)}).cell
-    tool = cell.tool("gripper")
-    (shape,) = tool_shapes(cell, tool)
-    planner = bvh_mesh(shape.geometry).copy().apply_transform(shape.local)
-    twin = [base_mesh().copy().apply_transform(mount(tool.tcp.matrix())),
-            *finger_meshes(max_opening(), tool.tcp.matrix()).values()]
+    tcp = Pose.translation(0, 0, 0.15).matrix()
+    planner = robotiq_2f85_mesh().copy().apply_transform(mount(tcp))
+    twin = [base_mesh().copy().apply_transform(mount(tcp)), *finger_meshes(max_opening(), tcp).values()]
     ours = np.unique(np.round(np.vstack([m.vertices for m in twin]), 7), axis=0)
     theirs = np.unique(np.round(np.asarray(planner.vertices), 7), axis=0)
     assert ours.shape == theirs.shape and np.allclose(ours, theirs, atol=1e-6)
-    # the pads (the innermost geometry at the TCP's height) lie on the TCP y axis, 43 mm out
-    near_tcp = theirs[np.abs(theirs[:, 2] - 0.14) < 0.005]
-    assert np.ptp(near_tcp[:, 1]) > 0.09 and np.ptp(near_tcp[:, 0]) < 0.03
+    # the twin's pads (the geometry 5-15 mm above the TCP) spread along y, the planner's along x
+    for pts, spread, thin in ((ours, 1, 0), (np.asarray(robotiq_2f85_mesh().vertices), 0, 1)):
+        near_tcp = pts[np.abs(pts[:, 2] - 0.14) < 0.005]
+        assert np.ptp(near_tcp[:, spread]) > 0.09 and np.ptp(near_tcp[:, thin]) < 0.03
