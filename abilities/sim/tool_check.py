@@ -39,7 +39,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING
 
 import fcl
@@ -93,6 +93,20 @@ class _Obstacle:
     mate: bool = False
 
 
+class _Link:
+    """One tool link's mesh in the flange frame [m], its box corners and reach from the flange
+    origin; its solid (BVH, pieces) is built only when a segment's box meets an obstacle's."""
+
+    def __init__(self, mesh: trimesh.Trimesh) -> None:
+        self.mesh = mesh
+        self.corners = trimesh.bounds.corners(mesh.bounds)
+        self.radius = float(np.max(np.linalg.norm(np.asarray(mesh.vertices), axis=1)))
+
+    @cached_property
+    def solid(self) -> _Solid:
+        return _Solid(self.mesh)
+
+
 def is_2f85(tool: Tool) -> bool:
     """Whether `tool` is drawn and checked as a Robotiq 2F-85 (no own mesh, model 2F/Robotiq)."""
     model = tool.model.lower().replace("-", "_")
@@ -100,17 +114,17 @@ def is_2f85(tool: Tool) -> bool:
 
 
 @lru_cache(maxsize=16)
-def _gripper_solids(tcp: tuple[float, ...], width: float) -> tuple[tuple[str, _Solid], ...]:
+def _gripper_solids(tcp: tuple[float, ...], width: float) -> tuple[tuple[str, _Link], ...]:
     m = np.asarray(tcp).reshape(4, 4)
     links = [(BODY, base_mesh().copy().apply_transform(mount(m)))]
     links += sorted(finger_meshes(width, m).items())
-    return tuple((k, _Solid(v)) for k, v in links)
+    return tuple((k, _Link(v)) for k, v in links)
 
 
-_SHAPES: dict[tuple[int, str], tuple[tuple[str, _Solid], ...]] = {}
+_SHAPES: dict[tuple[int, str], tuple[tuple[str, _Link], ...]] = {}
 
 
-def _shape_solids(cell: Cell, tool: Tool) -> tuple[tuple[str, _Solid], ...]:
+def _shape_solids(cell: Cell, tool: Tool) -> tuple[tuple[str, _Link], ...]:
     key = (id(cell), tool.id)
     if key not in _SHAPES:
         meshes = []
@@ -124,11 +138,11 @@ def _shape_solids(cell: Cell, tool: Tool) -> tuple[tuple[str, _Solid], ...]:
                 m = bvh_mesh(g).copy()
             meshes.append(m.apply_transform(s.local))
         merged = trimesh.util.concatenate(meshes)
-        _SHAPES[key] = ((BODY, _Solid(merged)),)
+        _SHAPES[key] = ((BODY, _Link(merged)),)
     return _SHAPES[key]
 
 
-def tool_links(services: SimServices, tool: Tool, holding: bool) -> tuple[tuple[str, _Solid], ...]:
+def tool_links(services: SimServices, tool: Tool, holding: bool) -> tuple[tuple[str, _Link], ...]:
     """The tool's links as solids in the flange frame at its opening (see the module docstring)."""
     if is_2f85(tool):
         width = services.twin.finger_width.get(tool.id, max_opening()) if holding else max_opening()
@@ -250,7 +264,7 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return out
 
 
-def _sweep(tool: str, links: Sequence[tuple[str, _Solid]], poses: np.ndarray, times: np.ndarray,
+def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, times: np.ndarray,
            obstacles: Mapping[str, _Obstacle], finals: Sequence[tuple[np.ndarray, _Final]],
            ends: Sequence[tuple[np.ndarray, np.ndarray]], options: PartCheckOptions) -> ToolHit | None:
     """The first hit of the tool (`links`, flange frame) moved through `poses` (N x 4 x 4, in
@@ -284,21 +298,21 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Solid]], poses: np.ndarray, ti
                         continue
                     if name != BODY and ((o.fingers_may_touch and approach) or (o.mate and final)):
                         continue
-                    if _meets(link, o.solid, inv0 @ o.pose, w, length):
+                    if _meets(link.solid, o.solid, inv0 @ o.pose, w, length):
                         hits.append(_locate(tool, name, link, k, o, poses, times, a, b))
             if hits:  # the earliest contact of the segment, the deepest at that instant
                 return min(hits, key=lambda h: (h.after, -h.depth))
     return None
 
 
-def _locate(tool: str, name: str, link: _Solid, other: str, o: _Obstacle, poses: np.ndarray, times: np.ndarray,
+def _locate(tool: str, name: str, link: _Link, other: str, o: _Obstacle, poses: np.ndarray, times: np.ndarray,
             a: int, b: int) -> ToolHit:
     """Time and depth of a hit in the segment a..b, as `part_check._locate` finds them."""
     req = fcl.CollisionRequest(num_max_contacts=16, enable_contact=True)
     first, fallback = a, 0.0
     for i in range(a, b + 1):
         res = fcl.CollisionResult()
-        if fcl.collide(link.at(poses[i]), o.solid.at(o.pose), req, res):
+        if fcl.collide(link.solid.at(poses[i]), o.solid.at(o.pose), req, res):
             first, fallback = i, max((c.penetration_depth for c in res.contacts), default=0.0)
             break
     idx = sorted({first, *np.linspace(a, b, min(24, b - a + 1)).round().astype(int).tolist()})
