@@ -177,3 +177,43 @@ def test_the_twins_open_gripper_is_the_planners_model_turned() -> None:
     for pts, spread, thin in ((ours, 1, 0), (np.asarray(robotiq_2f85_mesh().vertices), 0, 1)):
         near_tcp = pts[np.abs(pts[:, 2] - 0.14) < 0.005]
         assert np.ptp(near_tcp[:, spread]) > 0.09 and np.ptp(near_tcp[:, thin]) < 0.03
+
+
+def test_the_screwdriver_lowered_beside_a_part_fails_naming_it() -> None:
+    """ur_left's screwdriver (the planner's cylinder: radius 30 mm, from the flange to 15 mm
+    short of the 250 mm TCP) lowered 200 mm straight down beside B (a 40 mm cube put, after
+    planning, with its face 15 mm from the TCP's line): the TCP passes B, the cylinder does
+    not. The robot-robot check (which would see it in the planner's world) is off: the exact
+    tool check alone must find it."""
+    from abilities.motion_planner.collision import SCREWDRIVER_CLEARANCE, SCREWDRIVER_RADIUS
+
+    backend = from_files(CELL, DESIGN, tooling=TOOLING)
+    backend.services.options = replace(backend.services.options, check_motion=False)
+    call = Caller(backend)
+    call("spawn_part", part="B", jig="jig_b")
+    top = Pose.from_xyz_rpy(-0.1, 0.0, 1.2, math.pi, 0, 0)
+    bottom = Pose.translation(0, 0, -0.2) * top
+    traj = call("plan_trajectory", state=call("get_cell_state"), robot="ur_left", target=top)
+    call("execute_trajectory", robot="ur_left", trajectory=traj)
+    down = call("plan_linear", state=call("get_cell_state"), robot="ur_left", target=bottom)
+    b_pose = Pose.translation(-0.1 + 0.015 + 0.020, 0.0, 1.1)
+    backend.services.twin.parts["B"].pose = b_pose
+    b = _placed(backend, "B", b_pose)
+    length = 0.25 - SCREWDRIVER_CLEARANCE
+    kin = backend.services.planner.kin["ur_left"]
+
+    def cylinder(q: list[float]) -> trimesh.Trimesh:
+        c = trimesh.creation.cylinder(radius=SCREWDRIVER_RADIUS, height=length, sections=64)
+        return c.apply_translation((0, 0, length / 2)).apply_transform(kin.flange(np.asarray(q)))
+
+    depth = [_thickness(cylinder(q), b) for q in down[::5]]
+    deep = next(k for k, d in enumerate(depth) if d > DEEP)
+    free = max(k for k in range(deep) if depth[k] < 0)
+    assert max(depth) == pytest.approx(0.015, abs=1e-3)  # the cylinder's 30 mm radius less the 15 mm
+    with pytest.raises(ToolCollision, match=r"tool 'screwdriver' on robot 'ur_left' penetrates part 'B' by \d+\.\d mm") as err:
+        call("execute_trajectory", robot="ur_left", trajectory=down)
+    e = err.value
+    assert e.other == "B" and e.link == "body" and e.pairs == (("screwdriver", "B"),)
+    times = backend.services._as_trajectory("ur_left", down).times
+    assert float(times[5 * free]) - 1e-9 <= e.after and e.after + float(times[1]) <= float(times[5 * deep]) + 1e-9
+    assert e.depth == pytest.approx(0.015, abs=1.5e-3)
