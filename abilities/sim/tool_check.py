@@ -28,7 +28,7 @@ the grasp, `fingers.py`). Allowed, on the finger links only:
   (the held-part check's: a segment ending at its assembled pose, along its insertion
   direction).
 
-Anything else is a `ToolHit` naming the link (a finger link, or the tool id for its body), the
+Anything else is a `ToolHit` naming the link (a finger link, or `body`), the
 other object (a part id or `jig <id>`), the depth [m] and the time into the trajectory.
 Samples whose bounding sphere (the tool's reach from the flange) stays clear of an
 obstacle's box by more than the motion's largest step plus `deviation` are not cut into
