@@ -29,12 +29,19 @@ from abilities.motion_planner.trajectory import time_parametrize
 from abilities.registry import REGISTRY, AbilityRegistry, did_you_mean
 from abilities.sim.approach import ApproachOptions, final_approach_check
 from abilities.sim.context import SimContext, SimSetupError, UnknownName
-from abilities.sim.errors import InsertionFailed, MotionCollision, PartCollision, SimError
+from abilities.sim.errors import (
+    InsertionFailed,
+    MotionCollision,
+    PartCollision,
+    SimError,
+    ToolCollision,
+)
 from abilities.sim.frames import FrameServices
 from abilities.sim.insertion import InsertionOptions
 from abilities.sim.motion_check import first_contact
 from abilities.sim.part_check import PartCheckOptions, PartGeometry, held_part_hit
 from abilities.sim.settle import SettleOptions
+from abilities.sim.tool_check import tool_hit
 from abilities.sim.tools import ToolServices
 from abilities.sim.twin import PartInstance, TwinState
 from fcm.cell import JIG_STAND_IN, Tool
@@ -57,7 +64,9 @@ class SimOptions:
     options `settle`). `check_width`: the part's width between the fingers at a grasp must
     fit the stroke (`grasp_check.py`). `check_fingers`: the 2F-85's finger links closed to
     that width must not penetrate other parts or the jigs (`jig_box` [m], the planner's
-    stand-in box under each jig pose), nor the grasped part outside the pads (`fingers.py`). `screw_angle` [rad]: a screw is driven only with the
+    stand-in box under each jig pose), nor the grasped part outside the pads (`fingers.py`).
+    `check_tool`: the tool and its fingers (open, or closed on the held part) swept along every
+    trajectory against every part present and the jigs (`tool_check.py`). `screw_angle` [rad]: a screw is driven only with the
     bit's axis (TCP +z) this close to the hole's (+z into the hole). `check_insertion`: the
     final approach of a held part into its assembled pose is simulated with contacts and a
     compliant tool (`approach.py`, `insertion.py`; options `approach`, `insertion`)."""
@@ -73,6 +82,7 @@ class SimOptions:
     check_support: bool = True
     check_width: bool = True
     check_fingers: bool = True
+    check_tool: bool = True
     jig_box: tuple[float, float, float] = JIG_STAND_IN
     screw_angle: float = 0.035
     settle: SettleOptions = field(default_factory=SettleOptions)
@@ -259,6 +269,12 @@ class SimServices(ToolServices, FrameServices):
                 keep = max(1, int(np.searchsorted(times, part_hit.last_free, side="right")))
                 self.twin.start_motion(robot, t, times[:keep], positions[:keep])
                 raise PartCollision(robot, part_hit, t + part_hit.after)
+        if self.options.check_tool:
+            thit = tool_hit(self, robot, times, positions, t)
+            if thit is not None:
+                keep = max(1, int(np.searchsorted(times, thit.last_free, side="right")))
+                self.twin.start_motion(robot, t, times[:keep], positions[:keep])
+                raise ToolCollision(robot, thit, t + thit.after)
         end = self.twin.start_motion(robot, t, times, positions)
         return None, end - t
 
