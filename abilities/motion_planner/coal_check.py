@@ -29,6 +29,11 @@ from abilities.motion_planner.collision import bvh_mesh
 
 _COAL: dict[int, tuple[fcl.CollisionGeometry, coal.CollisionGeometry]] = {}
 
+POOL_AFTER = 200
+"""States checked by one `CoalChecker` after which its batches go through a pool: building
+the pool (a deep copy of the models) costs about as much as ~200 states checked one by one
+from Python instead of in one C++ call."""
+
 
 def _libgomp() -> ctypes.CDLL | None:
     name = ctypes.util.find_library("gomp")
@@ -102,18 +107,40 @@ class CoalChecker:
         for a, b in self_pairs:
             gm.addCollisionPair(pin.CollisionPair(mid[a], mid[b]))
         self.geom_model = gm
+        self._sid = sid
         self.pairs = len(gm.collisionPairs)
-        # one broad-phase manager (its own copy of the models) for single and batched queries
-        self._pool = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(model, gm, 1)
+        # single queries: a broad-phase manager over these models (no copy: ~0.2 ms to build);
+        # batches: a pool (its own deep copy of the models, ~4 ms to build) once this checker
+        # has checked enough states for the copy to pay off
+        self._data, self._gdata = model.createData(), pin.GeometryData(gm)
+        self._manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(model, gm, self._gdata)
+        self._pool: object | None = None
+        self._checked = 0
+
+    def place_static(self, i: int, pose: np.ndarray) -> None:
+        """Move static object `i` to `pose` (4x4, cell frame): its placement changes in
+        place; the broad phase reads it at the next query (a pool, a copy, is dropped)."""
+        self.geom_model.geometryObjects[self._sid[i]].placement = pin.SE3(pose)
+        self._pool = None
+        self._checked = 0
 
     def valid(self, q: np.ndarray) -> bool:
         """True when no pair collides at `q` [rad]: broad phase (dynamic AABB tree), then
         the narrow phase of the listed pairs whose boxes overlap; the first collision stops."""
-        return not _batch(self._pool, np.asarray(q, dtype=float).reshape(-1, 1))[0]
+        self._checked += 1
+        return not pin.computeCollisions(self.model, self._data, self._manager, np.asarray(q, dtype=float), True)
 
     def first_invalid(self, states: np.ndarray) -> int | None:
         """The index of the first row of `states` (N x 6) [rad] in collision, or None: the
-        same test as `valid` on every row, in row order, in one call (pinocchio's batch
-        collision with one thread, stopping at the first colliding row)."""
+        same test as `valid` on every row, in row order, stopping at the first colliding row
+        (pinocchio's batch collision with one thread once the pool exists, else row by row)."""
+        self._checked += len(states)
+        if self._pool is None and self._checked >= POOL_AFTER:
+            self._pool = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(self.model, self.geom_model, 1)
+        if self._pool is None:
+            for i, q in enumerate(states):
+                if pin.computeCollisions(self.model, self._data, self._manager, np.asarray(q, dtype=float), True):
+                    return i
+            return None
         hits = _batch(self._pool, np.asfortranarray(states.T))
         return int(np.argmax(hits)) if hits.any() else None

@@ -115,12 +115,19 @@ class MotionPlanner:
         return [s.tolist() for s in sols]
 
     # -- collision -----------------------------------------------------------------------
-    def world(self, state: CellState, robot_id: str) -> CollisionWorld:
-        """The collision world of `state` with `robot_id` moving."""
+    def world(self, state: CellState, robot_id: str, cached: bool = True) -> CollisionWorld:
+        """The collision world of `state` with `robot_id` moving; `cached=False`: a new one,
+        not kept (its owner may move the other robots in it: `CollisionWorld.move_robot`)."""
         self._robot(robot_id)
         missing = [r for r in self.kin if r not in state.robots]
         if missing:
             raise KeyError(f"cell state has no joints for robot(s) {', '.join(missing)}; it has: {', '.join(state.robots)}")
+        if not cached:
+            t0 = time.perf_counter()
+            w = CollisionWorld(self.cell, self.kin, state, robot_id, self.options.world)
+            if time.perf_counter() - t0 > self.options.world_timeout:
+                raise WorldTimeout(robot_id, time.perf_counter() - t0, self.options.world_timeout)
+            return w
         holds = any(p.attached_to in (robot_id, self.cell.robot(robot_id).tool) for p in state.parts)
         key = (robot_id, state.world_key(robot_id), tuple(state.robots[robot_id]) if holds else None)
         w = self._worlds.get(key)

@@ -22,7 +22,7 @@ import pinocchio as pin
 from abilities.motion_planner.coal_check import CoalChecker
 from abilities.motion_planner.collision import Shape, box_shape, mesh_bvh, to_transform, tool_shapes
 from abilities.motion_planner.kinematics import RobotKinematics
-from abilities.motion_planner.state import CellState
+from abilities.motion_planner.state import CellState, PartState
 from fcm.cell import JIG_STAND_IN, Cell
 
 LINKS: tuple[str, ...] = ("base_link_inertia", "shoulder_link", "upper_arm_link", "forearm_link",
@@ -54,10 +54,6 @@ class _Moving:
     geometry: fcl.CollisionGeometry
 
 
-def _obj(shape: Shape, world: np.ndarray) -> fcl.CollisionObject:
-    return fcl.CollisionObject(shape.geometry, to_transform(world @ shape.local))
-
-
 def _pair(a: str, b: str) -> frozenset[str]:
     return frozenset((a, b))
 
@@ -70,8 +66,8 @@ class CollisionWorld:
         opts = options or WorldOptions()
         self.moving_robot = moving
         self.kin = kin[moving]
-        self.static: list[tuple[str, fcl.CollisionObject]] = []
         self._static_shapes: list[tuple[str, fcl.CollisionGeometry, np.ndarray]] = []
+        self._moving_shapes: list[tuple[str, fcl.CollisionGeometry, int, np.ndarray]] = []
         self.allowed: set[frozenset[str]] = {_pair(*p) for p in state.allowed_contacts}
         t = cell.table
         self._add_static("table", box_shape(t.size, _tz(-t.size[2] / 2)), t.pose.matrix())
@@ -101,69 +97,83 @@ class CollisionWorld:
             self.allowed.update(_pair(a, b) for a, b in pairwise(chain))
             self.allowed.update(_pair(f"{r.id}/{a}", f"{r.id}/{b}") for a, b in DEFAULT_ALLOWED_LINKS)
         # moving bodies
-        self.moving: list[_Moving] = []
+        self._cell, self._kin_all = cell, kin
+        self._robot_static: dict[str, list[int]] = {}
+        """Indices into the static objects of each other robot's bodies (`move_robot`)."""
         for rid, k in kin.items():
             q = np.asarray(state.robots[rid], dtype=float)
             placements = k.arm.joint_placements(q)
-            f6 = np.linalg.inv(placements[6]) @ np.linalg.inv(k.base_link) @ k.flange(q)  # flange in joint-6 frame
-            bodies: list[tuple[str, Shape, int, np.ndarray]] = []
-            for lg in k.arm.links:
-                geom = fcl.Sphere(lg.radius) if lg.radius is not None else mesh_bvh(lg.mesh or "", lg.scale)
-                bodies.append((f"{rid}/{lg.link}", Shape(geom, lg.placement), lg.joint, np.eye(4)))
-            if k.tool is not None:
-                for s in tool_shapes(cell, k.tool):
-                    bodies.append((k.tool.id, s, 6, f6))
-            flange_inv = np.linalg.inv(k.flange(q))
-            for p in state.parts:
-                if p.id in self.attached and rid == moving:
-                    shape = Shape(mesh_bvh(p.mesh, (p.scale,) * 3), flange_inv @ p.pose.matrix())
-                    bodies.append((p.id, shape, 6, f6))
-            for name, shape, joint, pre in bodies:
+            attached = [p for p in state.parts if p.id in self.attached] if rid == moving else []
+            for name, shape, joint, pre in self._bodies(k, q, placements, attached):
                 if rid == moving and joint > 0:
-                    obj = fcl.CollisionObject(shape.geometry, fcl.Transform())
-                    self.moving.append(_Moving(name, obj, joint, pre @ shape.local, shape.geometry))
+                    self._moving_shapes.append((name, shape.geometry, joint, pre @ shape.local))
                 else:
+                    if rid != moving:
+                        self._robot_static.setdefault(rid, []).append(len(self._static_shapes))
                     self._add_static(name, Shape(shape.geometry, pre @ shape.local), k.base_link @ placements[joint])
         # a pinocchio model whose root is the cell frame, with one frame per moving object
         self._model = pin.Model(self.kin.arm.model)
         self._model.jointPlacements[1] = pin.SE3(self.kin.base_link) * self._model.jointPlacements[1]
-        self._frames = [self._model.addFrame(pin.Frame(f"body_{i}", m.joint, 0, pin.SE3(m.local), pin.FrameType.OP_FRAME))
-                        for i, m in enumerate(self.moving)]
+        self._frames = [self._model.addFrame(pin.Frame(f"body_{i}", joint, 0, pin.SE3(local), pin.FrameType.OP_FRAME))
+                        for i, (_n, _g, joint, local) in enumerate(self._moving_shapes)]
         self._data = self._model.createData()
-        names = [m.name for m in self.moving]
-        self.self_pairs = [(a, b) for a, b in combinations(range(len(self.moving)), 2)
+        names = [m[0] for m in self._moving_shapes]
+        self.self_pairs = [(a, b) for a, b in combinations(range(len(names)), 2)
                            if _pair(names[a], names[b]) not in self.allowed]
+        world_pairs = [(i, j) for i, m in enumerate(names) for j, (n, _g, _w) in enumerate(self._static_shapes)
+                       if _pair(m, n) not in self.allowed]
+        self.coal = CoalChecker(self._model, self._static_shapes, self._moving_shapes, world_pairs, self.self_pairs)
+        self._fcl_built = False
+        self._req = fcl.CollisionRequest()
+        self._hit = False
+        self.checks = 0
+
+    @property
+    def static(self) -> list[tuple[str, fcl.CollisionObject]]:
+        """The static python-fcl objects (name, object), built on first use."""
+        self._build_fcl()
+        return self._static
+
+    @property
+    def moving(self) -> list[_Moving]:
+        """The moving python-fcl objects, built on first use (placed by `set_q`)."""
+        self._build_fcl()
+        return self._moving
+
+    def _build_fcl(self) -> None:
+        """The python-fcl mirror of the world (objects, broad-phase managers), used only to
+        name colliding pairs and by the independent checks `is_valid_fcl`/`is_valid_naive`:
+        built on first use, as the validity check itself runs in coal."""
+        if self._fcl_built:
+            return
+        self._fcl_built = True
+        self._static = [(n, fcl.CollisionObject(g, to_transform(m))) for n, g, m in self._static_shapes]
+        self._moving = [_Moving(n, fcl.CollisionObject(g, fcl.Transform()), j, local, g) for n, g, j, local in self._moving_shapes]
         # broad phase: moving objects grouped by their set of allowed static partners, one
         # manager pair (moving group, static objects they may hit) per group; self-collision:
         # each moving object against a manager of the later objects it may hit
-        self._req = fcl.CollisionRequest()
-        self._hit = False
         self._moving_mgrs: list[fcl.DynamicAABBTreeCollisionManager] = []
         self._world_checks: list[tuple[fcl.DynamicAABBTreeCollisionManager, fcl.DynamicAABBTreeCollisionManager]] = []
         groups: dict[frozenset[str], list[int]] = {}
-        for i, m in enumerate(self.moving):
-            excluded = frozenset(n for n, _o in self.static if _pair(m.name, n) in self.allowed)
+        for i, m in enumerate(self._moving):
+            excluded = frozenset(n for n, _o in self._static if _pair(m.name, n) in self.allowed)
             groups.setdefault(excluded, []).append(i)
         for excluded, members in groups.items():
-            objs = [o for n, o in self.static if n not in excluded]
+            objs = [o for n, o in self._static if n not in excluded]
             if objs:
-                self._world_checks.append((self._manager([self.moving[i].obj for i in members]), self._manager(objs)))
+                self._world_checks.append((self._manager([self._moving[i].obj for i in members]), self._manager(objs)))
         self._self_checks: list[tuple[fcl.CollisionObject, fcl.DynamicAABBTreeCollisionManager]] = []
-        for i, m in enumerate(self.moving):
-            later = [self.moving[j].obj for j in range(i + 1, len(self.moving)) if (i, j) in set(self.self_pairs)]
+        pairs = set(self.self_pairs)
+        for i, m in enumerate(self._moving):
+            later = [self._moving[j].obj for j in range(i + 1, len(self._moving)) if (i, j) in pairs]
             if later:
                 self._self_checks.append((m.obj, self._manager(later)))
-        world_pairs = [(i, j) for i, m in enumerate(self.moving) for j, (n, _o) in enumerate(self.static)
-                       if _pair(m.name, n) not in self.allowed]
-        self.coal = CoalChecker(self._model, self._static_shapes,
-                                [(m.name, m.geometry, m.joint, m.local) for m in self.moving], world_pairs, self.self_pairs)
-        self.checks = 0
 
     def _manager(self, objs: list[fcl.CollisionObject]) -> fcl.DynamicAABBTreeCollisionManager:
         mgr = fcl.DynamicAABBTreeCollisionManager()
         mgr.registerObjects(objs)
         mgr.setup()
-        if any(o is m.obj for o in objs for m in self.moving):
+        if any(o is m.obj for o in objs for m in self._moving):
             self._moving_mgrs.append(mgr)
         return mgr
 
@@ -173,9 +183,51 @@ class CollisionWorld:
             return True
         return False
 
+    def _bodies(self, k: RobotKinematics, q: np.ndarray, placements: list[np.ndarray],
+                attached: list[PartState]) -> list[tuple[str, Shape, int, np.ndarray]]:
+        """A robot's bodies at joints `q` [rad] (`placements`: its joint frames): (name, shape,
+        joint, placement in that joint's frame before the shape's own): links, tool, and the
+        `attached` parts (rigidly on the flange, at the offset their poses give)."""
+        f6 = np.linalg.inv(placements[6]) @ np.linalg.inv(k.base_link) @ k.flange(q)  # flange in joint-6 frame
+        bodies: list[tuple[str, Shape, int, np.ndarray]] = []
+        for lg in k.arm.links:
+            geom = fcl.Sphere(lg.radius) if lg.radius is not None else mesh_bvh(lg.mesh or "", lg.scale)
+            bodies.append((f"{k.id}/{lg.link}", Shape(geom, lg.placement), lg.joint, np.eye(4)))
+        if k.tool is not None:
+            for s in tool_shapes(self._cell, k.tool):
+                bodies.append((k.tool.id, s, 6, f6))
+        if attached:
+            flange_inv = np.linalg.inv(k.flange(q))
+            for p in attached:
+                bodies.append((p.id, Shape(mesh_bvh(p.mesh, (p.scale,) * 3), flange_inv @ p.pose.matrix()), 6, f6))
+        return bodies
+
     def _add_static(self, name: str, shape: Shape, world: np.ndarray) -> None:
-        self.static.append((name, _obj(shape, world)))
         self._static_shapes.append((name, shape.geometry, world @ shape.local))
+
+    def move_robot(self, robot_id: str, q: np.ndarray | list[float], parts: dict[str, np.ndarray]) -> None:
+        """Place another robot (not the moving one) at joints `q` [rad] and the parts it
+        carries at `parts` (id -> 4x4 cell pose): the world then equals one built from the
+        state with those joints and poses (the same objects, pairs and allowed contacts,
+        only placements change), without rebuilding it."""
+        if robot_id == self.moving_robot or robot_id not in self._robot_static:
+            raise KeyError(f"'{robot_id}' is not another robot of this world; others: {', '.join(self._robot_static)}")
+        k = self._kin_all[robot_id]
+        qa = np.asarray(q, dtype=float)
+        placements = k.arm.joint_placements(qa)
+        for i, (_name, shape, joint, pre) in zip(self._robot_static[robot_id], self._bodies(k, qa, placements, []), strict=True):
+            self._place_static(i, (k.base_link @ placements[joint]) @ (pre @ shape.local))
+        index = {n: i for i, (n, _g, _m) in enumerate(self._static_shapes)}
+        for pid, m in parts.items():
+            if pid not in index or pid in self.attached:
+                raise KeyError(f"part '{pid}' is not a static object of this world")
+            self._place_static(index[pid], np.asarray(m, dtype=float) @ np.eye(4))
+
+    def _place_static(self, i: int, pose: np.ndarray) -> None:
+        name, geom, _old = self._static_shapes[i]
+        self._static_shapes[i] = (name, geom, pose)
+        self.coal.place_static(i, pose)
+        self._fcl_built = False
 
     # -- queries -------------------------------------------------------------------------
     def set_q(self, q: np.ndarray) -> None:

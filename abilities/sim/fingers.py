@@ -141,25 +141,47 @@ def finger_meshes(width: float, tcp: np.ndarray) -> dict[str, trimesh.Trimesh]:
     return {k: link_mesh(k).copy().apply_transform(p) for k, p in finger_poses(width, tcp).items()}
 
 
-def _bvh(mesh: trimesh.Trimesh) -> fcl.CollisionObject:
+def _bvh_model(mesh: trimesh.Trimesh) -> fcl.BVHModel:
     model = fcl.BVHModel()
     model.beginModel(len(mesh.vertices), len(mesh.faces))
     model.addSubModel(np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int32))
     model.endModel()
-    return fcl.CollisionObject(model, fcl.Transform())
+    return model
+
+
+def _bvh(mesh: trimesh.Trimesh) -> fcl.CollisionObject:
+    return fcl.CollisionObject(_bvh_model(mesh), fcl.Transform())
+
+
+@cache
+def _link_bvh(link: str) -> fcl.BVHModel:
+    """Finger link `link`'s BVH in its own frame (built once)."""
+    return _bvh_model(link_mesh(link))
+
+
+def finger_objects(width: float, tcp: np.ndarray, flange: np.ndarray) -> dict[str, fcl.CollisionObject]:
+    """Each finger link opened to `width` [m] as an fcl object in the cell frame: the link's
+    BVH (built once) placed at `flange` (4x4, cell frame) @ its `finger_poses` pose; the same
+    geometry as `finger_meshes` moved by `flange`, without rebuilding a BVH per grasp."""
+    return {k: fcl.CollisionObject(_link_bvh(k), fcl.Transform((flange @ p)[:3, :3], (flange @ p)[:3, 3]))
+            for k, p in finger_poses(width, tcp).items()}
 
 
 def finger_hits(fingers: Mapping[str, trimesh.Trimesh], parts: Mapping[str, trimesh.Trimesh],
-                grasped: str, jigs: Mapping[str, trimesh.Trimesh]) -> list[FingerHit]:
+                grasped: str, jigs: Mapping[str, trimesh.Trimesh],
+                objects: Mapping[str, fcl.CollisionObject] | None = None) -> list[FingerHit]:
     """Penetrations of the `fingers` (link -> mesh, cell frame) into `parts` (id -> mesh
     shrunk by the tolerance, cell frame) and `jigs` (id -> box mesh, cell frame); the part
     `grasped` may touch the pads. The depth is `planning.sweep.overlap_depth` of the meshes
-    (FCL's deepest contact where a mesh is not a manifold)."""
+    (FCL's deepest contact where a mesh is not a manifold). `objects`: fcl objects already
+    built for some of these (keyed by finger link, part id or `jig <id>`, the same geometry
+    in the cell frame), used instead of building a BVH of the mesh."""
     hits = []
+    objects = objects or {}
     others = {**parts, **{f"jig {k}": m for k, m in jigs.items()}}
-    objs = {k: _bvh(m) for k, m in others.items()}
+    objs = {k: objects.get(k) or _bvh(m) for k, m in others.items()}
     for link, fm in fingers.items():
-        fo = _bvh(fm)
+        fo = objects.get(link) or _bvh(fm)
         lo, hi = fm.bounds
         for k, m in others.items():
             if k == grasped and link in PADS:

@@ -54,11 +54,16 @@ def first_contact(services: SimServices, robot: str, traj: Trajectory, t: float,
         for r in others:
             robots[r] = twin.joints(r, tk).tolist()
         key = tuple(tuple(round(v, 9) for v in robots[r]) for r in others)
-        if world is None or key != world_key:
+        if world is None:  # one world per trajectory, the other robots moved in it
             parts = [p.model_copy(update={"pose": twin.part_pose(p.id, tk)}) if p.id in carried_by_others else p
                      for p in base.parts]
             state = CellState(robots=robots, parts=parts, allowed_contacts=base.allowed_contacts)
-            world, world_key = services.planner.world(services.grasp_contacts(state, robot, end_pose), robot), key
+            world = services.planner.world(services.grasp_contacts(state, robot, end_pose), robot, cached=False)
+        elif key != world_key:
+            for r in others:
+                world.move_robot(r, robots[r], {pid: twin.part_pose(pid, tk).matrix() for pid in carried_by_others
+                                                if twin.parts[pid].robot == r})
+        world_key = key
         q = motion.at(tk)
         if not world.is_valid(q):
             return Contact(tk, tk - t, last_free, tuple(world.colliding_pairs(q)), tuple(float(v) for v in q))

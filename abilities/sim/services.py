@@ -165,7 +165,7 @@ class SimServices(ToolServices, FrameServices):
     def _gap(self, part: str, pose: Pose, point: np.ndarray) -> float:
         """Distance [m] of `point` (cell frame) from the bounding box of `part` placed at `pose`."""
         local = pose.inverse().apply(np.asarray([point]))[0]
-        lo, hi = part_mesh(self.ctx.design, self.design_file, self.ctx.design.part(part)).bounds
+        lo, hi = self.part_mesh(part).bounds
         return float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi))))
 
     def grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:

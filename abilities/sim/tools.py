@@ -13,7 +13,7 @@ import trimesh
 from abilities.registry import did_you_mean
 from abilities.sim.context import SimContext, UnknownName
 from abilities.sim.errors import FingerCollision, SimError, Unsupported
-from abilities.sim.fingers import finger_hits, finger_meshes, max_opening
+from abilities.sim.fingers import finger_hits, finger_meshes, finger_objects, max_opening
 from abilities.sim.grasp_check import closing_width, stroke
 from abilities.sim.scene import screw_size
 from abilities.sim.settle import release_check
@@ -82,14 +82,16 @@ class ToolServices:
         """The 2F-85's finger links closed to `width` [m] at the grasp must not penetrate the
         other parts or the jigs, nor `part` outside the pads (`fingers.py`)."""
         flange = self.twin.flange(robot, t).matrix()
-        fingers = {k: m.apply_transform(flange) for k, m in finger_meshes(min(width, max_opening()), tool.tcp.matrix()).items()}
+        opened = min(width, max_opening())
+        fingers = {k: m.apply_transform(flange) for k, m in finger_meshes(opened, tool.tcp.matrix()).items()}
         geo = cast("SimServices", self).part_geometry()
-        parts = {pid: geo.solid(pid).mesh.copy().apply_transform(self.twin.part_pose(pid, t).matrix())
-                 for pid, q in self.twin.parts.items() if q.robot is None}
+        poses = {pid: self.twin.part_pose(pid, t).matrix() for pid, q in self.twin.parts.items() if q.robot is None}
+        parts = {pid: geo.solid(pid).mesh.copy().apply_transform(m) for pid, m in poses.items()}
+        objects = {**finger_objects(opened, tool.tcp.matrix(), flange), **{pid: geo.solid(pid).at(m) for pid, m in poses.items()}}
         jb = self.options.jig_box
         jigs = {j.id: trimesh.creation.box(extents=jb).apply_transform(
             j.pose.matrix() @ Pose.translation(0, 0, -jb[2] / 2).matrix()) for j in self.ctx.cell.jigs}
-        hits = finger_hits(fingers, parts, part, jigs)
+        hits = finger_hits(fingers, parts, part, jigs, objects)
         if hits:
             raise FingerCollision(tool.id, part, max(hits, key=lambda h: h.depth))
 

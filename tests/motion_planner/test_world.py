@@ -164,3 +164,34 @@ def test_coal_check_leaves_openmp_thread_count_alone(planner: MotionPlanner, hom
     world.is_valid(np.asarray(home.robots["ur_right"]))
     world.states_valid(np.tile(np.asarray(home.robots["ur_right"]), (4, 1)))
     assert gomp.omp_get_max_threads() == 3
+
+
+def test_moved_robot_world_equals_a_fresh_one(planner: MotionPlanner, home: CellState, cube_mesh: str) -> None:
+    """A world whose other robot (and the part it carries) is moved in place (`move_robot`)
+    answers like one built from the state with those joints, one state at a time and in
+    batches (row by row and through the pool), and names the same colliding pairs."""
+    rng = np.random.default_rng(11)
+    flange = planner.kin["ur_left"].flange(home.robots["ur_left"])
+    offset = Pose.translation(0, 0, 0.25)
+    carried = PartState(id="carried", mesh=cube_mesh, pose=Pose.from_matrix(flange) * offset, attached_to="screwdriver")
+    loose = PartState(id="loose", mesh=cube_mesh, pose=Pose.translation(0.0, 0.0, 0.79))
+    start = home.model_copy(update={"parts": [carried, loose]})
+    moved = planner.world(start, "ur_right", cached=False)
+    qs = rng.uniform(-math.pi, math.pi, (400, 6))
+    for _ in range(3):
+        q_left = (np.asarray(home.robots["ur_left"]) + rng.uniform(-0.6, 0.6, 6)).tolist()
+        pose = Pose.from_matrix(planner.kin["ur_left"].flange(q_left)) * offset
+        state = start.with_joints("ur_left", q_left).model_copy(
+            update={"parts": [carried.model_copy(update={"pose": pose}), loose]})
+        fresh = planner.world(state, "ur_right", cached=False)
+        moved.move_robot("ur_left", q_left, {"carried": pose.matrix()})
+        for rows in (qs[:50], qs[50:]):  # row by row, then (past the pool threshold) in one call
+            expected = next((i for i, q in enumerate(rows) if not fresh.is_valid(q)), None)
+            assert moved.coal.first_invalid(rows) == expected
+        single = [moved.is_valid(q) for q in qs]
+        assert single == [fresh.is_valid(q) for q in qs]
+        assert 0 < sum(single) < len(qs)
+        for q in qs[:40]:
+            assert moved.colliding_pairs(q) == fresh.colliding_pairs(q)
+    with pytest.raises(KeyError, match="ur_right"):
+        moved.move_robot("ur_right", home.robots["ur_right"], {})
