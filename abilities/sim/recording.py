@@ -15,8 +15,12 @@ when the clock moves from `t0` to `t1` it calls each sampler at every tick `k / 
 from __future__ import annotations
 
 import base64
+import hashlib
+import io
 import math
+import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
@@ -25,6 +29,7 @@ import trimesh
 from abilities.sim.failure import PART_COLOURS
 from abilities.sim.render import framing_view
 from abilities.sim.scene import HIDDEN, CellScene
+from fcm.files import write_atomic
 
 REPLAY_VERSION = 1
 """Version of the dict `PoseRecorder.replay` returns."""
@@ -111,15 +116,68 @@ def b64(a: np.ndarray, dtype: type) -> str:
     return base64.b64encode(np.ascontiguousarray(a, dtype=dtype).tobytes()).decode("ascii")
 
 
-def _mesh(scene: CellScene, k: int, faces: int) -> dict[str, Any]:
+def _mesh(scene: CellScene, k: int, faces: int, done: dict[bytes, tuple[str, str]] | None = None) -> dict[str, Any]:
+    """Mesh `k` of the scene, decimated towards `faces` triangles; `done`: the meshes already
+    exported in this replay by content (both robots carry the same link meshes: decimated once)."""
     m = scene.model
     v = m.mesh_vert[m.mesh_vertadr[k]:m.mesh_vertadr[k] + m.mesh_vertnum[k]]
     f = m.mesh_face[m.mesh_faceadr[k]:m.mesh_faceadr[k] + m.mesh_facenum[k]]
-    if len(f) > faces:
-        tm = trimesh.Trimesh(v, f, process=True)
-        tm = tm.simplify_quadric_decimation(face_count=faces)
-        v, f = tm.vertices, tm.faces
-    return {"name": m.mesh(k).name, "vertices": b64(v, np.float32), "faces": b64(f, np.uint32)}
+    key = hashlib.sha256(np.ascontiguousarray(v).tobytes() + b"|" + np.ascontiguousarray(f).tobytes()).digest()
+    if done is not None and key in done:
+        verts, tris = done[key]
+    else:
+        if len(f) > faces:
+            v, f = decimated(v, f, faces)
+        verts, tris = b64(v, np.float32), b64(f, np.uint32)
+        if done is not None:
+            done[key] = (verts, tris)
+    return {"name": m.mesh(k).name, "vertices": verts, "faces": tris}
+
+
+def _cache_folder() -> Path | None:
+    """The user's own cache folder for decimated meshes (as `pl_lang.parser` keeps Lark's
+    tables: mode 0700, owned by the user), or None if there is none."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = Path(base) / "auto-assembly" / "replay-meshes"
+    try:
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+        st = folder.stat()
+        if st.st_uid != os.getuid() or st.st_mode & 0o022:
+            return None
+    except OSError:
+        return None
+    return folder
+
+
+def decimated(v: np.ndarray, f: np.ndarray, faces: int) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices and triangles of the mesh (`v`, `f`) decimated towards `faces` triangles
+    (trimesh's quadric decimation, ~0.1-0.2 s for a UR5e link). The result depends only on
+    the input, so it is kept between runs in the user's cache folder, keyed by a SHA-256
+    of the input, the face count and the versions of trimesh and fast_simplification (an
+    unreadable or missing entry is computed again; `AUTO_ASSEMBLY_MESH_CACHE=0`: no cache)."""
+    folder = None if os.environ.get("AUTO_ASSEMBLY_MESH_CACHE") == "0" else _cache_folder()
+    path = None
+    if folder is not None:
+        import fast_simplification
+
+        h = hashlib.sha256(np.ascontiguousarray(v).tobytes() + b"|" + np.ascontiguousarray(f).tobytes())
+        h.update(f"|{faces}|{trimesh.__version__}|{getattr(fast_simplification, '__version__', '')}".encode())
+        path = folder / f"{h.hexdigest()[:32]}.npz"
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                return z["v"], z["f"]
+        except (OSError, KeyError, ValueError):
+            pass
+    tm = trimesh.Trimesh(v, f, process=True).simplify_quadric_decimation(face_count=faces)
+    out_v, out_f = np.asarray(tm.vertices), np.asarray(tm.faces)
+    if path is not None:
+        buf = io.BytesIO()
+        np.savez(buf, v=out_v, f=out_f)
+        try:
+            write_atomic(path, buf.getvalue())
+        except OSError:
+            pass
+    return out_v, out_f
 
 
 class PoseRecorder:
@@ -147,6 +205,7 @@ class PoseRecorder:
         m, d = scene.model, scene.data
         scene.forward()
         meshes: dict[int, int] = {}
+        exported: dict[bytes, tuple[str, str]] = {}
         out_meshes: list[dict[str, Any]] = []
         out_geoms: list[dict[str, Any]] = []
         colours = {} if scene.design is None else \
@@ -163,7 +222,7 @@ class PoseRecorder:
                 k = int(m.geom_dataid[g])
                 if k not in meshes:
                     meshes[k] = len(out_meshes)
-                    out_meshes.append(_mesh(scene, k, self.mesh_faces))
+                    out_meshes.append(_mesh(scene, k, self.mesh_faces, exported))
                 entry["mesh"] = meshes[k]
             out_geoms.append(entry)
         out_bodies = [{"name": m.body(b).name, "moving": b in self.moving,

@@ -223,11 +223,14 @@ class CellScene:
     rgba: dict[int, np.ndarray]
     finger_bodies: dict[str, tuple[np.ndarray, dict[str, int]]] = field(default_factory=dict)
     """robot id -> (its 2F-85's TCP in the flange frame, finger link -> body id)."""
+    _finger_width: dict[str, float] = field(default_factory=dict)
+    """robot id -> the width [m] its fingers were last opened to (`set_fingers`)."""
 
     def set_fingers(self, robot_id: str, width: float) -> None:
         """Open `robot_id`'s 2F-85 fingers to `width` [m] between the pads (`fingers.py`)."""
-        if robot_id not in self.finger_bodies:
-            return
+        if robot_id not in self.finger_bodies or self._finger_width.get(robot_id) == width:
+            return  # (the finger bodies are still where the last call put them)
+        self._finger_width[robot_id] = width
         tcp, bodies = self.finger_bodies[robot_id]
         for link, pose in fingers.finger_poses(width, tcp).items():
             p = Pose.from_matrix(pose)
