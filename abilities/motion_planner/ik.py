@@ -109,16 +109,15 @@ def ur_ik(flange: np.ndarray, dh: DH = UR5E_DH, q6_ref: float = 0.0) -> list[np.
 def nearest_in_limits(q: np.ndarray, limits: np.ndarray, q_ref: np.ndarray) -> np.ndarray | None:
     """`q` with each joint shifted by a multiple of 2 pi to the value inside `limits` (6, 2)
     [rad] nearest `q_ref`; None when some joint has no representative inside its limits."""
-    out = np.empty(6)
-    for i in range(6):
-        lo, hi = limits[i]
-        k_lo, k_hi = math.ceil((lo - q[i]) / (2 * math.pi) - 1e-12), math.floor((hi - q[i]) / (2 * math.pi) + 1e-12)
+    out = []
+    two_pi = 2 * math.pi
+    for qi, (lo, hi), ri in zip(q.tolist(), limits.tolist(), q_ref.tolist(), strict=True):
+        k_lo, k_hi = math.ceil((lo - qi) / two_pi - 1e-12), math.floor((hi - qi) / two_pi + 1e-12)
         if k_lo > k_hi:
             return None
-        k = round((q_ref[i] - q[i]) / (2 * math.pi))
-        k = min(max(k, k_lo), k_hi)
-        out[i] = q[i] + 2 * math.pi * k
-    return out
+        k = min(max(round((ri - qi) / two_pi), k_lo), k_hi)
+        out.append(qi + two_pi * k)
+    return np.array(out)
 
 
 def ik_solutions(flange: np.ndarray, limits: np.ndarray, q_ref: np.ndarray, dh: DH = UR5E_DH,

@@ -36,12 +36,12 @@ def tcp_line(start: np.ndarray, goal: np.ndarray, step: float, angle_step: float
     rots = Rotation.from_matrix(np.stack([start[:3, :3], goal[:3, :3]]))
     ang = float((rots[0].inv() * rots[1]).magnitude())
     n = max(1, math.ceil(d / step), math.ceil(ang / angle_step))
-    slerp = Slerp([0.0, 1.0], rots)
+    us = [k / n for k in range(n + 1)]
+    rs = Slerp([0.0, 1.0], rots)(us).as_matrix()  # one call for all waypoints
     out = []
-    for k in range(n + 1):
-        u = k / n
+    for u, r in zip(us, rs, strict=True):
         m = np.eye(4)
-        m[:3, :3] = slerp([u]).as_matrix()[0]
+        m[:3, :3] = r
         m[:3, 3] = (1 - u) * start[:3, 3] + u * goal[:3, 3]
         out.append(m)
     return out
