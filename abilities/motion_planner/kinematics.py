@@ -13,12 +13,16 @@ import math
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import airo_models
 import numpy as np
 import pinocchio as pin
 
 from fcm.cell import Cell
+
+if TYPE_CHECKING:
+    from abilities.motion_planner.collision import Shape
 
 JOINT_NAMES: tuple[str, ...] = ("shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
                                 "wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
@@ -158,6 +162,17 @@ class RobotKinematics:
         self.limits = np.array(robot.joint_limits, dtype=float)
         """Joint limits (6, 2) [rad]."""
         self.home = np.array(robot.home, dtype=float)
+        self._cell = cell
+        self._tool_shapes: list[Shape] | None = None
+
+    def tool_shapes(self) -> list[Shape]:
+        """The tool's collision shapes in the flange frame (`collision.tool_shapes`), built
+        once: every collision world shares the same geometry (and its coal twin)."""
+        if self._tool_shapes is None:
+            from abilities.motion_planner.collision import tool_shapes
+
+            self._tool_shapes = tool_shapes(self._cell, self.tool) if self.tool is not None else []
+        return self._tool_shapes
 
     def flange(self, q: np.ndarray | list[float]) -> np.ndarray:
         """Flange pose in the cell (4x4); `q` [rad]."""

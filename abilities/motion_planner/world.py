@@ -13,6 +13,7 @@ jig it leaves (`held_in` while `attached_to`), and `CellState.allowed_contacts`.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 from itertools import combinations, pairwise
 
 import fcl
@@ -20,7 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from abilities.motion_planner.coal_check import CoalChecker
-from abilities.motion_planner.collision import Shape, box_shape, mesh_bvh, to_transform, tool_shapes
+from abilities.motion_planner.collision import Shape, box_shape, mesh_bvh, to_transform
 from abilities.motion_planner.kinematics import RobotKinematics
 from abilities.motion_planner.state import CellState, PartState
 from fcm.cell import JIG_STAND_IN, Cell
@@ -191,10 +192,10 @@ class CollisionWorld:
         f6 = np.linalg.inv(placements[6]) @ np.linalg.inv(k.base_link) @ k.flange(q)  # flange in joint-6 frame
         bodies: list[tuple[str, Shape, int, np.ndarray]] = []
         for lg in k.arm.links:
-            geom = fcl.Sphere(lg.radius) if lg.radius is not None else mesh_bvh(lg.mesh or "", lg.scale)
+            geom = _sphere(lg.radius) if lg.radius is not None else mesh_bvh(lg.mesh or "", lg.scale)
             bodies.append((f"{k.id}/{lg.link}", Shape(geom, lg.placement), lg.joint, np.eye(4)))
         if k.tool is not None:
-            for s in tool_shapes(self._cell, k.tool):
+            for s in k.tool_shapes():
                 bodies.append((k.tool.id, s, 6, f6))
         if attached:
             flange_inv = np.linalg.inv(k.flange(q))
@@ -298,6 +299,11 @@ class CollisionWorld:
                     if first:
                         return out
         return out
+
+
+@cache
+def _sphere(radius: float) -> fcl.Sphere:
+    return fcl.Sphere(radius)
 
 
 def _tz(z: float) -> np.ndarray:
