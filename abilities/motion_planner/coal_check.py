@@ -12,6 +12,14 @@ does, for a batch of states in order, forward kinematics, the placements, coal's
 colliding state stops it) without returning to Python: ~14-19 us per valid state on the paper
 cell against ~40 us with python-fcl's broad phase (~260 us for its all-pairs loop). It gives the same answer as python-fcl's
 all-pairs test (tests/motion_planner/test_world.py, 300 random states).
+
+The pool deep-copies the models (~4 ms on the paper cell), so a checker starts with a
+broad-phase manager over its own models (`pin.computeCollisions(model, data, manager, q,
+True)`, the same broad and narrow phase, ~0.2 ms to build, ~10 us more per state from
+Python) and builds the pool once it has checked `POOL_AFTER` states: the twin's motion check
+builds a world per trajectory and checks a few dozen states in it; a planning query checks
+thousands. Static objects can be moved in place (`place_static`): the manager reads the
+placements at every query; the pool, a copy, is dropped and rebuilt after `POOL_AFTER` more.
 """
 
 from __future__ import annotations
@@ -30,9 +38,9 @@ from abilities.motion_planner.collision import bvh_mesh
 _COAL: dict[int, tuple[fcl.CollisionGeometry, coal.CollisionGeometry]] = {}
 
 POOL_AFTER = 200
-"""States checked by one `CoalChecker` after which its batches go through a pool: building
-the pool (a deep copy of the models) costs about as much as ~200 states checked one by one
-from Python instead of in one C++ call."""
+"""States checked by one `CoalChecker` after which it builds its pool: the pool's deep copy
+of the models costs about as much as ~200 states checked through the manager from Python
+instead of in the pool's one C++ call."""
 
 
 def _libgomp() -> ctypes.CDLL | None:
@@ -109,9 +117,9 @@ class CoalChecker:
         self.geom_model = gm
         self._sid = sid
         self.pairs = len(gm.collisionPairs)
-        # single queries: a broad-phase manager over these models (no copy: ~0.2 ms to build);
-        # batches: a pool (its own deep copy of the models, ~4 ms to build) once this checker
-        # has checked enough states for the copy to pay off
+        # a broad-phase manager over these models (no copy: ~0.2 ms to build) for the first
+        # POOL_AFTER states; then a pool (its own deep copy of the models, ~4 ms to build,
+        # but ~10 us less per state, and batches in one call) for the rest
         self._data, self._gdata = model.createData(), pin.GeometryData(gm)
         self._manager = pin.BroadPhaseManager_DynamicAABBTreeCollisionManager(model, gm, self._gdata)
         self._pool: object | None = None
@@ -128,12 +136,17 @@ class CoalChecker:
         """True when no pair collides at `q` [rad]: broad phase (dynamic AABB tree), then
         the narrow phase of the listed pairs whose boxes overlap; the first collision stops."""
         self._checked += 1
+        if self._pool is None and self._checked >= POOL_AFTER:
+            self._pool = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(self.model, self.geom_model, 1)
+        if self._pool is not None:
+            return not _batch(self._pool, np.asarray(q, dtype=float).reshape(-1, 1))[0]
         return not pin.computeCollisions(self.model, self._data, self._manager, np.asarray(q, dtype=float), True)
 
     def first_invalid(self, states: np.ndarray) -> int | None:
         """The index of the first row of `states` (N x 6) [rad] in collision, or None: the
         same test as `valid` on every row, in row order, stopping at the first colliding row
-        (pinocchio's batch collision with one thread once the pool exists, else row by row)."""
+        (pinocchio's batch collision with one thread once the pool exists, else row by row
+        through the manager)."""
         self._checked += len(states)
         if self._pool is None and self._checked >= POOL_AFTER:
             self._pool = pin.BroadPhaseManagerPool_DynamicAABBTreeCollisionManager(self.model, self.geom_model, 1)
