@@ -19,6 +19,7 @@ import hashlib
 import io
 import math
 import os
+import zipfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
@@ -166,8 +167,8 @@ def decimated(v: np.ndarray, f: np.ndarray, faces: int) -> tuple[np.ndarray, np.
         try:
             with np.load(path, allow_pickle=False) as z:
                 return z["v"], z["f"]
-        except (OSError, KeyError, ValueError):
-            pass
+        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
+            pass  # not there, or not readable: computed (and written) again
     tm = trimesh.Trimesh(v, f, process=True).simplify_quadric_decimation(face_count=faces)
     out_v, out_f = np.asarray(tm.vertices), np.asarray(tm.faces)
     if path is not None:
