@@ -46,6 +46,7 @@ def first_contact(services: SimServices, robot: str, traj: Trajectory, t: float,
     base = services.cell_state(t)
     carried_by_others = {pid for pid, p in twin.parts.items() if p.robot is not None and p.robot != robot}
     world = None
+    private = False  # the planner's cached world is shared: moving robots in it needs our own
     world_key: tuple[tuple[float, ...], ...] | None = None
     last_free = 0.0
     for tk in times:
@@ -54,12 +55,14 @@ def first_contact(services: SimServices, robot: str, traj: Trajectory, t: float,
         for r in others:
             robots[r] = twin.joints(r, tk).tolist()
         key = tuple(tuple(round(v, 9) for v in robots[r]) for r in others)
-        if world is None:  # one world per trajectory, the other robots moved in it
+        if world is None or (key != world_key and not private):
             parts = [p.model_copy(update={"pose": twin.part_pose(p.id, tk)}) if p.id in carried_by_others else p
                      for p in base.parts]
-            state = CellState(robots=robots, parts=parts, allowed_contacts=base.allowed_contacts)
-            world = services.planner.world(services.grasp_contacts(state, robot, end_pose), robot, cached=False)
-        elif key != world_key:
+            state = services.grasp_contacts(CellState(robots=robots, parts=parts, allowed_contacts=base.allowed_contacts),
+                                            robot, end_pose)
+            private = world is not None  # the first: the planning query's world (cached); then one of our own
+            world = services.planner.world(state, robot, cached=not private)
+        elif key != world_key:  # our own world: the other robots (and what they carry) moved in it
             for r in others:
                 world.move_robot(r, robots[r], {pid: twin.part_pose(pid, tk).matrix() for pid in carried_by_others
                                                 if twin.parts[pid].robot == r})
