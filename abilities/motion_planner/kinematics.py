@@ -65,34 +65,6 @@ def dh_fk(q: np.ndarray | list[float], dh: DH = UR5E_DH) -> np.ndarray:
     return t
 
 
-def dh_fk_many(q: np.ndarray, dh: DH = UR5E_DH) -> np.ndarray:
-    """Flange poses (N x 4 x 4) in UR's Base frame of joint vectors `q` (N x 6) [rad]:
-    `dh_fk`, vectorised over the rows."""
-    q = np.asarray(q, dtype=float).reshape(-1, 6)
-    n = len(q)
-    out = np.repeat(np.eye(4)[None], n, axis=0)
-    ct, st = np.cos(q), np.sin(q)
-    for i in range(6):
-        ca, sa = math.cos(dh.alpha[i]), math.sin(dh.alpha[i])
-        m = np.zeros((n, 4, 4))
-        c, s = ct[:, i], st[:, i]
-        m[:, 0, 0], m[:, 0, 1], m[:, 0, 2], m[:, 0, 3] = c, -s * ca, s * sa, dh.a[i] * c
-        m[:, 1, 0], m[:, 1, 1], m[:, 1, 2], m[:, 1, 3] = s, c * ca, -c * sa, dh.a[i] * s
-        m[:, 2, 1], m[:, 2, 2], m[:, 2, 3], m[:, 3, 3] = sa, ca, dh.d[i], 1.0
-        out = out @ m
-    return out
-
-
-def rigid_inverse(m: np.ndarray) -> np.ndarray:
-    """The inverse of a rigid transform (4x4): rotation transposed, translation -R^T p."""
-    out = np.empty((4, 4))
-    r = m[:3, :3].T
-    out[:3, :3] = r
-    out[:3, 3] = -(r @ m[:3, 3])
-    out[3] = (0.0, 0.0, 0.0, 1.0)
-    return out
-
-
 @dataclass(frozen=True)
 class LinkGeometry:
     """One collision geometry of an arm link: its parent joint index (0 = fixed base), the
