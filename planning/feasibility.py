@@ -154,6 +154,9 @@ class FeasibilityChecker:
         self._paper = PaperSweeps(every, shrunk) if self.options.method == "paper" else None
         self._parts = {i: SweptPart.of(m, every[i]) for i, m in shrunk.items()} if self._paper is None else {}
         self._overlaps: dict[frozenset[str], tuple[SweptPart, SweptPart, float]] = {}
+        for i, part in self._parts.items():  # axis-aligned tests need only the triangles near a partner
+            partners = [o for k, o in self._parts.items() if k != i]
+            part.restrict(np.array([o.lo for o in partners]).reshape(-1, 3), np.array([o.hi for o in partners]).reshape(-1, 3))
         if self._paper is None:
             self._find_overlaps({**meshes, **self._obstacles})
         self._pair: dict[tuple[str, Vec], tuple[str, ...]] = {}

@@ -102,7 +102,6 @@ class SweptPart:
     """
 
     mesh: trimesh.Trimesh
-    obj: fcl.CollisionObject
     seeds: np.ndarray
     lo: np.ndarray
     hi: np.ndarray
@@ -113,7 +112,11 @@ class SweptPart:
     watertight: bool
 
     topology: trimesh.Trimesh
-    model: fcl.BVHModel  # the BVH of `obj`, for objects at other poses
+    vertices: np.ndarray
+    faces: np.ndarray
+    near: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    """Set by `restrict`: the partners' boxes (lows, highs: k x 3) and which triangles meet
+    one of them on at least two axes."""
 
     @classmethod
     def of(cls, mesh: trimesh.Trimesh, topology: trimesh.Trimesh | None = None) -> SweptPart:
@@ -128,9 +131,52 @@ class SweptPart:
         pad = 1e-9 * float(np.max(np.abs(np.concatenate([lo, hi])))) + 1e-300
         tlo, thi = triangle_boxes(tri, pad)
         seeds = np.unique(v[f[first, 0]], axis=0)  # pieces may share a first vertex
-        model = fcl_model(v, f)
-        return cls(mesh, fcl.CollisionObject(model, fcl.Transform()), seeds, lo, hi, tri, tlo, thi, pad,
-                   bool(top.is_watertight), top, model)
+        return cls(mesh, seeds, lo, hi, tri, tlo, thi, pad, bool(top.is_watertight), top, v, f)
+
+    @functools.cached_property
+    def model(self) -> fcl.BVHModel:
+        """The part's BVH (built on first use: most of a part's set-up cost, and parts whose
+        boxes never meet another's, or whose every test is decided without it, never need it)."""
+        return fcl_model(self.vertices, self.faces)
+
+    @functools.cached_property
+    def obj(self) -> fcl.CollisionObject:
+        """The part's collision object at the identity (the BVH `model`)."""
+        return fcl.CollisionObject(self.model, fcl.Transform())
+
+    def restrict(self, lows: np.ndarray, highs: np.ndarray) -> None:
+        """Let tests against a partner whose box lies in one of the boxes [lows[i], highs[i]]
+        (k x 3 each) [m], moving relative to this part along a coordinate axis, use a BVH of
+        only the triangles that overlap one of those boxes on at least two of the three axes.
+
+        Sound: a partner in box B translated along axis i stays in the slab of B's extent on
+        the other two axes, and so does everything it sweeps; a triangle outside every such
+        slab cannot meet it. Any other test (an oblique direction, a partner box not listed)
+        uses the whole BVH (`collider`)."""
+        keep = np.zeros(len(self.tri), dtype=bool)
+        for lo, hi in zip(lows, highs, strict=True):
+            keep |= np.count_nonzero((self.tlo <= hi + self.pad) & (self.thi >= lo - self.pad), axis=1) >= 2
+        if np.count_nonzero(keep) > 0.7 * len(keep):
+            return  # too little to save: one whole BVH serves every test
+        self.near = (np.asarray(lows, dtype=float), np.asarray(highs, dtype=float), keep)
+
+    @functools.cached_property
+    def near_obj(self) -> fcl.CollisionObject | None:
+        """The collision object of the triangles `restrict` kept (None: none kept)."""
+        assert self.near is not None
+        faces = self.faces[self.near[2]]
+        if not len(faces):
+            return None
+        used, inverse = np.unique(faces, return_inverse=True)
+        return fcl_object(self.vertices[used], inverse.reshape(-1, 3))
+
+    def collider(self, w: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> fcl.CollisionObject | None:
+        """The collision object for a test against a partner in box [lo, hi] [m] moving
+        relative to this part along unit `w` (see `restrict`); None: nothing can be met."""
+        if self.near is not None and np.count_nonzero(w) <= 1 and \
+                np.any(np.all(self.near[0] <= lo, axis=1) & np.all(hi <= self.near[1], axis=1)):
+            return self.near_obj
+        return self.obj
 
     @functools.cached_property
     def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -146,7 +192,9 @@ def overlap(a: SweptPart, b: SweptPart) -> bool:
     """Whether two parts, as they stand, meet: surfaces crossing, or one inside the other."""
     if np.any(a.lo > b.hi) or np.any(b.lo > a.hi):
         return False
-    if fcl.collide(a.obj, b.obj, fcl.CollisionRequest(), fcl.CollisionResult()):
+    still = np.zeros(3)
+    oa, ob = a.collider(still, b.lo, b.hi), b.collider(still, a.lo, a.hi)
+    if oa is not None and ob is not None and fcl.collide(oa, ob, fcl.CollisionRequest(), fcl.CollisionResult()):
         return True
     return contains(a, b.seeds) or contains(b, a.seeds)
 
@@ -232,7 +280,8 @@ def sweep_hits(moving: SweptPart, others: dict[str, SweptPart], w: Vec, start: b
     req = fcl.CollisionRequest()
     for k in todo:
         o = others[k]
-        if (start and overlap(moving, o)) or (obj is not None and fcl.collide(obj, o.obj, req, fcl.CollisionResult())) \
+        target = o.collider(wv, moving.lo, moving.hi)  # the soup lies in moving's box swept along w
+        if (start and overlap(moving, o)) or (obj is not None and target is not None and fcl.collide(obj, target, req, fcl.CollisionResult())) \
                 or _piece_inside(moving, o, wv, near[k]):
             hits.add(k)
     return tuple(k for k in others if k in hits), len(near)
@@ -242,13 +291,16 @@ def _first_hit(moving: SweptPart, other: SweptPart, w: np.ndarray, offsets: list
     """The first of `offsets` [m], in order, at which `moving` translated by it along `w`
     meets `other` (fcl.collide on the shrunk meshes); None if at none."""
     req = fcl.CollisionRequest()
+    mine, theirs = moving.collider(w, other.lo, other.hi), other.collider(w, moving.lo, moving.hi)
+    if mine is None or theirs is None or not offsets:
+        return None
     try:
         for s in offsets:
-            moving.obj.setTranslation(s * w)
-            if fcl.collide(moving.obj, other.obj, req, fcl.CollisionResult()):
+            mine.setTranslation(s * w)
+            if fcl.collide(mine, theirs, req, fcl.CollisionResult()):
                 return s
     finally:
-        moving.obj.setTranslation(np.zeros(3))
+        mine.setTranslation(np.zeros(3))
     return None
 
 
