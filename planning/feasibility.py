@@ -214,10 +214,15 @@ class FeasibilityChecker:
     def _find_overlaps(self, meshes: dict[str, trimesh.Trimesh]) -> None:
         """Pairs whose shrunk meshes already intersect in the assembled pose: each is reported
         and checked with its own overlap depth [m] added to the tolerance (found by bisection
-        to 1 % of the depth), so that a removal that only undoes the overlap is free."""
+        to 1 % of the depth), so that a removal that only undoes the overlap is free. A pair
+        joined by a threaded joint is left out: the two are only ever tested against each
+        other by the screw test (`planning.screw`), from the assembled pose on."""
         ids = list(meshes)
+        threaded = {frozenset(j.parts) for j in self.design.joints if j.thread is not None}
         for i, a in enumerate(ids):
             for b in ids[i + 1:]:
+                if frozenset((a, b)) in threaded:
+                    continue  # only ever tested by the screw test, which tests the assembled pose itself
                 if not overlap(self._parts[a], self._parts[b]):
                     continue
                 limit = 0.25 * min(self._diag.get(a, np.inf), self._diag.get(b, np.inf), *(

@@ -48,7 +48,6 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
     Vertices closer than 1e-9 of the mesh's bounding-box diagonal are merged (positions only).
     """
     issues: list[MeshIssue] = []
-    pieces_before = _pieces(mesh)
     vertices = np.asarray(mesh.vertices, dtype=float)
     faces = np.asarray(mesh.faces, dtype=np.int64)
     scale = float(np.linalg.norm(np.ptp(vertices, axis=0))) or 1.0
@@ -64,6 +63,9 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
         welded.remove_unreferenced_vertices()
         issues.append(MeshIssue(part, file, f"{dropped} degenerate or duplicate faces removed"))
     pieces = welded.body_count
+    # with no vertex merged and no face dropped the welded mesh is the loaded one renumbered:
+    # it has as many pieces (body_count also counts unused vertices, so never fewer)
+    pieces_before = _pieces(mesh) if dropped or len(index) < len(vertices) else 0
     if pieces_before > pieces:
         issues.append(MeshIssue(part, file, f"loaded as {pieces_before} pieces (duplicated vertices on seams); "
                                             f"welded by position into {pieces}"))
@@ -75,9 +77,9 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
     if welded.is_watertight:
         if pieces > 1:
             pieces = orient_shells(welded)
-        elif welded.volume < 0:
+        elif _volume(welded) < 0:
             welded.invert()
-        if welded.volume <= 0:
+        if _volume(welded) <= 0:
             issues.append(MeshIssue(part, file, "encloses no volume (zero or negative volume)"))
     else:
         open_edges = len(trimesh.grouping.group_rows(welded.edges_sorted, require_count=1))
@@ -141,6 +143,14 @@ def shrink(mesh: trimesh.Trimesh, offset: float) -> trimesh.Trimesh:
             break
         step[np.unique(faces[turned])] *= 0.5
     return trimesh.Trimesh(v0 - step[:, None] * vn, mesh.faces, process=False)
+
+
+def _volume(mesh: trimesh.Trimesh) -> float:
+    """Signed volume [m^3] of a closed mesh (positive when wound outward): the sum of the
+    tetrahedra its faces span with the origin (what trimesh's mass properties give, without
+    the inertia it also computes)."""
+    tri = np.asarray(mesh.vertices)[np.asarray(mesh.faces)]
+    return float(np.einsum("ij,ij->", tri[:, 0], np.cross(tri[:, 1], tri[:, 2]))) / 6.0
 
 
 def _unique_rows(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

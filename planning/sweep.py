@@ -234,12 +234,14 @@ def contains(part: SweptPart, points: np.ndarray) -> bool:
     return False
 
 
-def swept_soup(part: SweptPart, w: np.ndarray, length: float) -> tuple[np.ndarray, np.ndarray]:
+def swept_soup(part: SweptPart, w: np.ndarray, length: float, lows: np.ndarray | None = None,
+               highs: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Vertices and faces of the quads that the silhouette (and open) edges of `part` sweep
     over `length` [m] along unit `w`: the part of the swept volume's boundary that neither the
-    assembled pose (checked apart, `overlap`) nor the final pose (clear of everything) holds."""
+    assembled pose (checked apart, `overlap`) nor the final pose (clear of everything) holds.
+    With `lows`, `highs` (k x 3) [m]: only the quads whose bounding boxes meet one of those
+    boxes (nothing else in the quads can meet what lies in them)."""
     v, normals, adj, adj_edges, open_edges = part.edges
-    n = len(v)
     side = normals @ w
     sign = np.where(side > _PARALLEL, 1, np.where(side < -_PARALLEL, -1, 0))
     # an edge between two faces parallel to w sweeps inside their plane, within what the
@@ -249,9 +251,22 @@ def swept_soup(part: SweptPart, w: np.ndarray, length: float) -> tuple[np.ndarra
     ev = v[edges[:, 1]] - v[edges[:, 0]]
     scale = max(float(np.max(np.linalg.norm(ev, axis=1), initial=0.0)), 1e-300)
     edges = edges[np.linalg.norm(np.cross(ev, w), axis=1) > 1e-12 * scale]
-    quads = np.vstack([np.column_stack([edges[:, 0], edges[:, 1], edges[:, 1] + n]),
-                       np.column_stack([edges[:, 0], edges[:, 1] + n, edges[:, 0] + n])])
-    return np.vstack([v, v + length * w]), quads
+    if lows is not None and highs is not None:
+        a, b = v[edges[:, 0]], v[edges[:, 1]]
+        shift = length * np.asarray(w, dtype=float)
+        qlo = np.minimum(a, b) + np.minimum(shift, 0.0) - part.pad
+        qhi = np.maximum(a, b) + np.maximum(shift, 0.0) + part.pad
+        keep = np.zeros(len(edges), dtype=bool)
+        for lo, hi in zip(lows, highs, strict=True):
+            keep |= np.all(qlo <= hi, axis=1) & np.all(qhi >= lo, axis=1)
+        edges = edges[keep]
+    used, local = np.unique(edges, return_inverse=True)
+    local = local.reshape(-1, 2)
+    n = len(used)
+    quads = np.vstack([np.column_stack([local[:, 0], local[:, 1], local[:, 1] + n]),
+                       np.column_stack([local[:, 0], local[:, 1] + n, local[:, 0] + n])])
+    base = v[used]
+    return np.vstack([base, base + length * w]), quads
 
 
 def sweep_hits(moving: SweptPart, others: dict[str, SweptPart], w: Vec, start: bool = False) -> tuple[tuple[str, ...], int]:
@@ -268,15 +283,10 @@ def sweep_hits(moving: SweptPart, others: dict[str, SweptPart], w: Vec, start: b
     hits = _probe(moving, {k: others[k] for k in near}, wv, near)
     if len(hits) == len(near):
         return tuple(k for k in others if k in hits), len(near)
-    verts, faces = swept_soup(moving, wv, length)
-    # only the triangles whose boxes meet a part still to test can touch it
-    tlo, thi = triangle_boxes(verts[faces], moving.pad)
     todo = [k for k in others if k in near and k not in hits]
-    keep = np.zeros(len(faces), dtype=bool)
-    for k in todo:
-        keep |= np.all(tlo <= others[k].hi, axis=1) & np.all(thi >= others[k].lo, axis=1)
-    used, faces = np.unique(faces[keep], return_inverse=True)
-    obj = fcl_object(verts[used], faces.reshape(-1, 3)) if len(used) else None
+    # only the quads whose boxes meet a part still to test can touch it
+    verts, faces = swept_soup(moving, wv, length, np.array([others[k].lo for k in todo]), np.array([others[k].hi for k in todo]))
+    obj = fcl_object(verts, faces) if len(faces) else None
     req = fcl.CollisionRequest()
     for k in todo:
         o = others[k]
