@@ -36,7 +36,7 @@ import trimesh
 from fcm.design import Design, Joint
 from planning.feasibility_paper import PaperSweeps, inside
 from planning.liaison import placed_meshes
-from planning.mesh_prep import MeshIssue, prepare, shrink
+from planning.mesh_prep import MeshIssue, Topology, prepare, shrink
 from planning.sweep import SweptPart, overlap, overlap_depth, sampled_hit, sweep_hits
 
 __all__ = ["AXES", "FeasibilityChecker", "FeasibilityOptions", "JoinResult", "inside"]
@@ -152,7 +152,8 @@ class FeasibilityChecker:
         every = {**meshes, **self._obstacles}
         shrunk = {i: self._shrunk(m) for i, m in every.items()}
         self._paper = PaperSweeps(every, shrunk) if self.options.method == "paper" else None
-        self._parts = {i: SweptPart.of(m, every[i]) for i, m in shrunk.items()} if self._paper is None else {}
+        self._topo = {i: Topology(m.faces, len(m.vertices)) for i, m in every.items()} if self._paper is None else {}
+        self._parts = {i: SweptPart.of(m, every[i], self._topo[i]) for i, m in shrunk.items()} if self._paper is None else {}
         self._overlaps: dict[frozenset[str], tuple[SweptPart, SweptPart, float]] = {}
         for i, part in self._parts.items():  # axis-aligned tests need only the triangles near a partner
             partners = [o for k, o in self._parts.items() if k != i]
@@ -229,19 +230,19 @@ class FeasibilityChecker:
                     float(np.linalg.norm(meshes[k].extents)) for k in (a, b)))
                 lo, hi = 0.0, limit
                 pa, pb = self._shrunk(meshes[a], hi), self._shrunk(meshes[b], hi)
-                if overlap(SweptPart.of(pa, meshes[a]), SweptPart.of(pb, meshes[b])):
+                if overlap(SweptPart.of(pa, meshes[a], self._topo[a]), SweptPart.of(pb, meshes[b], self._topo[b])):
                     depth = hi
                 else:
                     while hi - lo > 0.01 * hi:
                         mid = 0.5 * (lo + hi)
-                        if overlap(SweptPart.of(self._shrunk(meshes[a], mid), meshes[a]),
-                                   SweptPart.of(self._shrunk(meshes[b], mid), meshes[b])):
+                        if overlap(SweptPart.of(self._shrunk(meshes[a], mid), meshes[a], self._topo[a]),
+                                   SweptPart.of(self._shrunk(meshes[b], mid), meshes[b], self._topo[b])):
                             lo = mid
                         else:
                             hi = mid
                     depth = hi
-                self._overlaps[frozenset((a, b))] = (SweptPart.of(self._shrunk(meshes[a], depth), meshes[a]),
-                                                     SweptPart.of(self._shrunk(meshes[b], depth), meshes[b]), depth)
+                self._overlaps[frozenset((a, b))] = (SweptPart.of(self._shrunk(meshes[a], depth), meshes[a], self._topo[a]),
+                                                     SweptPart.of(self._shrunk(meshes[b], depth), meshes[b], self._topo[b]), depth)
                 file = next((p.mesh for p in self.design.parts if p.id == a), a)
                 self.issues.append(MeshIssue(a, file, f"overlaps part '{b}' by about {overlap_depth(meshes[a], meshes[b], 2 * depth) * 1e3:.3g} mm in the "
                                                       f"assembled pose (more than the tolerance "

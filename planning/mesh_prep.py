@@ -42,6 +42,54 @@ class MeshIssue:
         return f"{self.file}: part '{self.part}': {self.what}"
 
 
+class Topology:
+    """How the faces of a triangle mesh meet, from one sort of its edges: what trimesh's
+    `is_watertight`, `is_winding_consistent`, `face_adjacency`, `face_adjacency_edges` and
+    `body_count` give, without their cache checks (which hash the arrays on every access).
+
+    edges: (3n x 2) directed edges, face i's at rows 3i..3i+2 (trimesh's `edges`);
+    watertight: every edge used by exactly two faces; winding: every edge used by two faces
+    is traversed once each way; face_adjacency: (k x 2) faces sharing an edge used by exactly
+    two (distinct) faces, and adjacency_edges (k x 2) that edge's vertices (sorted);
+    open_edges: (m x 2) sorted vertex pairs of the edges used by one face only.
+    """
+
+    def __init__(self, faces: np.ndarray, vertex_count: int) -> None:
+        faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+        self.vertex_count, self.face_count = int(vertex_count), len(faces)
+        self.edges = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+        ordered = np.column_stack([self.edges.min(axis=1), self.edges.max(axis=1)])
+        key = ordered[:, 0] * max(1, self.vertex_count) + ordered[:, 1]
+        order = np.argsort(key)
+        k = key[order]
+        start = np.flatnonzero(np.concatenate([[True], k[1:] != k[:-1]])) if len(k) else np.zeros(0, dtype=np.int64)
+        counts = np.diff(np.concatenate([start, [len(k)]]))
+        two = start[counts == 2]
+        pairs = np.column_stack([order[two], order[two + 1]])
+        self.watertight = bool(len(k)) and 2 * len(pairs) == len(k)
+        self.winding = bool(len(k)) and bool(np.all(self.edges[pairs[:, 0], 1] == self.edges[pairs[:, 1], 0]))
+        adjacency = pairs // 3
+        distinct = adjacency[:, 0] != adjacency[:, 1]
+        self.face_adjacency = np.sort(adjacency[distinct], axis=1)
+        self.adjacency_edges = ordered[pairs[distinct, 0]]
+        self.open_edges = ordered[order[start[counts == 1]]]
+        self._labels: np.ndarray | None = None
+
+    def face_labels(self) -> np.ndarray:
+        """Each face's connected piece (faces joined across shared edges); found once."""
+        if self._labels is None:
+            n, adj = self.face_count, self.face_adjacency
+            graph = scipy.sparse.coo_matrix((np.ones(len(adj), dtype=np.int8), (adj[:, 0], adj[:, 1])), shape=(n, n))
+            self._labels = scipy.sparse.csgraph.connected_components(graph, directed=False)[1]
+        return self._labels
+
+    def bodies(self) -> int:
+        """Connected groups of vertices (an unused vertex is one): trimesh's `body_count`."""
+        n, e = self.vertex_count, self.edges
+        graph = scipy.sparse.coo_matrix((np.ones(len(e), dtype=np.int8), (e[:, 0], e[:, 1])), shape=(n, n))
+        return int(scipy.sparse.csgraph.connected_components(graph, directed=False)[0])
+
+
 def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimesh, list[MeshIssue]]:
     """A welded, cleaned, outward-wound copy of `mesh` and the issues found (see module doc).
 
@@ -62,19 +110,23 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
         welded.update_faces(keep)
         welded.remove_unreferenced_vertices()
         issues.append(MeshIssue(part, file, f"{dropped} degenerate or duplicate faces removed"))
-    pieces = welded.body_count
+    topo = Topology(welded.faces, len(welded.vertices))
+    pieces = topo.bodies()
     # with no vertex merged and no face dropped the welded mesh is the loaded one renumbered:
     # it has as many pieces (body_count also counts unused vertices, so never fewer)
     pieces_before = _pieces(mesh) if dropped or len(index) < len(vertices) else 0
     if pieces_before > pieces:
         issues.append(MeshIssue(part, file, f"loaded as {pieces_before} pieces (duplicated vertices on seams); "
                                             f"welded by position into {pieces}"))
-    trimesh.repair.fix_winding(welded)
-    if not welded.is_watertight:
-        holes = len(trimesh.grouping.group_rows(welded.edges_sorted, require_count=1))
+    if not topo.winding:
+        trimesh.repair.fix_winding(welded)
+    watertight = topo.watertight  # flipping faces keeps every edge's use count
+    if not watertight:
+        holes = len(topo.open_edges)
         if trimesh.repair.fill_holes(welded) and welded.is_watertight:
+            watertight = True
             issues.append(MeshIssue(part, file, f"was not closed ({holes} open edges); its holes were filled"))
-    if welded.is_watertight:
+    if watertight:
         if pieces > 1:
             pieces = orient_shells(welded)
         elif _volume(welded) < 0:
@@ -82,7 +134,7 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
         if _volume(welded) <= 0:
             issues.append(MeshIssue(part, file, "encloses no volume (zero or negative volume)"))
     else:
-        open_edges = len(trimesh.grouping.group_rows(welded.edges_sorted, require_count=1))
+        open_edges = len(Topology(welded.faces, len(welded.vertices)).open_edges)
         issues.append(MeshIssue(part, file, f"not a closed surface ({open_edges} open edges after welding); "
                                             "parts wholly inside it cannot be detected"))
     if pieces > 1:

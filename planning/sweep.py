@@ -34,6 +34,7 @@ import numpy as np
 import trimesh
 
 from planning.feasibility_paper import _RAY
+from planning.mesh_prep import Topology
 from planning.raycast import near as boxes_meeting
 from planning.raycast import ray_triangles, segment_pairs, triangle_boxes
 
@@ -114,24 +115,27 @@ class SweptPart:
     topology: trimesh.Trimesh
     vertices: np.ndarray
     faces: np.ndarray
+    topo: Topology
     near: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     """Set by `restrict`: the partners' boxes (lows, highs: k x 3) and which triangles meet
     one of them on at least two axes."""
 
     @classmethod
-    def of(cls, mesh: trimesh.Trimesh, topology: trimesh.Trimesh | None = None) -> SweptPart:
-        """`topology`: a mesh with the same faces (the one `mesh` was shrunk from), whose
-        adjacency, once found, serves every offset of it."""
+    def of(cls, mesh: trimesh.Trimesh, topology: trimesh.Trimesh | None = None, topo: Topology | None = None) -> SweptPart:
+        """`topology`: a mesh with the same faces (the one `mesh` was shrunk from); `topo`:
+        its `Topology` if known (found once, it serves every offset of the mesh)."""
         v, f = np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces)
         top = topology if topology is not None and np.array_equal(np.asarray(topology.faces), f) else mesh
-        labels = trimesh.graph.connected_component_labels(top.face_adjacency, node_count=len(f))
+        if topo is None or topo.face_count != len(f) or (top is mesh and topology is not None):
+            topo = Topology(f, len(v))
+        labels = topo.face_labels()
         first = np.unique(labels, return_index=True)[1]
         tri = v[f]
         lo, hi = (v.min(axis=0), v.max(axis=0)) if len(v) else (np.zeros(3), np.zeros(3))
         pad = 1e-9 * float(np.max(np.abs(np.concatenate([lo, hi])))) + 1e-300
         tlo, thi = triangle_boxes(tri, pad)
         seeds = np.unique(v[f[first, 0]], axis=0)  # pieces may share a first vertex
-        return cls(mesh, seeds, lo, hi, tri, tlo, thi, pad, bool(top.is_watertight), top, v, f)
+        return cls(mesh, seeds, lo, hi, tri, tlo, thi, pad, topo.watertight, top, v, f, topo)
 
     @functools.cached_property
     def model(self) -> fcl.BVHModel:
@@ -182,10 +186,9 @@ class SweptPart:
     def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Vertices, face normals, face adjacency, the edges between adjacent faces and the open
         edges (what `swept_soup` reads)."""
-        m, top = self.mesh, self.topology
-        open_edges = top.edges_sorted[trimesh.grouping.group_rows(top.edges_sorted, require_count=1)]
-        return (np.asarray(m.vertices, dtype=float), np.asarray(m.face_normals), np.asarray(top.face_adjacency),
-                np.asarray(top.face_adjacency_edges), np.asarray(open_edges).reshape(-1, 2))
+        t = self.topo
+        return (self.vertices, np.asarray(self.mesh.face_normals), t.face_adjacency, t.adjacency_edges,
+                t.open_edges.reshape(-1, 2))
 
 
 def overlap(a: SweptPart, b: SweptPart) -> bool:
