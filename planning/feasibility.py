@@ -36,7 +36,7 @@ import trimesh
 from fcm.design import Design, Joint
 from planning.feasibility_paper import PaperSweeps, inside
 from planning.liaison import placed_meshes
-from planning.mesh_prep import MeshIssue, Topology, prepare, shrink
+from planning.mesh_prep import MeshIssue, Topology, prepare_topology, shrink
 from planning.sweep import SweptPart, overlap, overlap_depth, sampled_hit, sweep_hits
 
 __all__ = ["AXES", "FeasibilityChecker", "FeasibilityOptions", "JoinResult", "inside"]
@@ -130,13 +130,14 @@ class FeasibilityChecker:
         raw = placed_meshes(design, design_file)
         self._ids = list(raw)
         self.issues: list[MeshIssue] = []
+        topo: dict[str, Topology] = {}
         if self.options.method == "paper":
             meshes = raw
         else:
             files = {p.id: p.mesh for p in design.parts}
             meshes = {}
             for pid, mesh in raw.items():
-                meshes[pid], found = prepare(mesh, pid, files[pid])
+                meshes[pid], found, topo[pid] = prepare_topology(mesh, pid, files[pid])
                 self.issues += found
         self._meshes = meshes
         self._diag = {i: float(np.linalg.norm(m.extents)) for i, m in meshes.items()}
@@ -152,7 +153,8 @@ class FeasibilityChecker:
         every = {**meshes, **self._obstacles}
         shrunk = {i: self._shrunk(m) for i, m in every.items()}
         self._paper = PaperSweeps(every, shrunk) if self.options.method == "paper" else None
-        self._topo = {i: Topology(m.faces, len(m.vertices)) for i, m in every.items()} if self._paper is None else {}
+        self._topo = {i: topo[i] if i in topo else Topology(m.faces, len(m.vertices)) for i, m in every.items()} \
+            if self._paper is None else {}
         self._parts = {i: SweptPart.of(m, every[i], self._topo[i]) for i, m in shrunk.items()} if self._paper is None else {}
         self._overlaps: dict[frozenset[str], tuple[SweptPart, SweptPart, float]] = {}
         for i, part in self._parts.items():  # axis-aligned tests need only the triangles near a partner

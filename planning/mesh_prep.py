@@ -95,6 +95,12 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
 
     Vertices closer than 1e-9 of the mesh's bounding-box diagonal are merged (positions only).
     """
+    welded, issues, _ = prepare_topology(mesh, part, file)
+    return welded, issues
+
+
+def prepare_topology(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimesh, list[MeshIssue], Topology]:
+    """`prepare`, and the `Topology` of the mesh it returns (found once for both)."""
     issues: list[MeshIssue] = []
     vertices = np.asarray(mesh.vertices, dtype=float)
     faces = np.asarray(mesh.faces, dtype=np.int64)
@@ -118,6 +124,7 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
     if pieces_before > pieces:
         issues.append(MeshIssue(part, file, f"loaded as {pieces_before} pieces (duplicated vertices on seams); "
                                             f"welded by position into {pieces}"))
+    faces_before = np.array(welded.faces)
     if not topo.winding:
         trimesh.repair.fix_winding(welded)
     watertight = topo.watertight  # flipping faces keeps every edge's use count
@@ -139,7 +146,9 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
                                             "parts wholly inside it cannot be detected"))
     if pieces > 1:
         issues.append(MeshIssue(part, file, f"holds {pieces} disconnected bodies"))
-    return welded, issues
+    if not np.array_equal(np.asarray(welded.faces), faces_before):  # re-wound, inverted or filled
+        topo = Topology(welded.faces, len(welded.vertices))
+    return welded, issues, topo
 
 
 def orient_shells(mesh: trimesh.Trimesh) -> int:
