@@ -36,7 +36,8 @@ import trimesh
 from fcm.design import Design, Joint
 from planning.feasibility_paper import PaperSweeps, inside
 from planning.liaison import placed_meshes
-from planning.mesh_prep import MeshIssue, Topology, prepare_topology, shrink
+from planning.mesh_prep import MeshIssue, Topology, shrink
+from planning.part_shapes import PartShapes
 from planning.sweep import SweptPart, overlap, overlap_depth, sampled_hit, sweep_hits
 
 __all__ = ["AXES", "FeasibilityChecker", "FeasibilityOptions", "JoinResult", "inside"]
@@ -127,18 +128,14 @@ class FeasibilityChecker:
         self.design = design
         self.options = options or FeasibilityOptions()
         self.memoise = memoise
-        raw = placed_meshes(design, design_file)
-        self._ids = list(raw)
+        self._ids = [p.id for p in design.parts]
         self.issues: list[MeshIssue] = []
-        topo: dict[str, Topology] = {}
-        if self.options.method == "paper":
-            meshes = raw
+        shapes = None if self.options.method == "paper" else PartShapes(design, design_file)
+        if shapes is None:
+            meshes = placed_meshes(design, design_file)
         else:
-            files = {p.id: p.mesh for p in design.parts}
-            meshes = {}
-            for pid, mesh in raw.items():
-                meshes[pid], found, topo[pid] = prepare_topology(mesh, pid, files[pid])
-                self.issues += found
+            meshes = shapes.meshes
+            self.issues += shapes.issues
         self._meshes = meshes
         self._diag = {i: float(np.linalg.norm(m.extents)) for i, m in meshes.items()}
         for p in design.parts:
@@ -151,11 +148,16 @@ class FeasibilityChecker:
             else float(opt_tol) * design.unit_scale
         self._obstacles = dict(obstacles or {})
         every = {**meshes, **self._obstacles}
-        shrunk = {i: self._shrunk(m) for i, m in every.items()}
-        self._paper = PaperSweeps(every, shrunk) if self.options.method == "paper" else None
-        self._topo = {i: topo[i] if i in topo else Topology(m.faces, len(m.vertices)) for i, m in every.items()} \
-            if self._paper is None else {}
-        self._parts = {i: SweptPart.of(m, every[i], self._topo[i]) for i, m in shrunk.items()} if self._paper is None else {}
+        self._paper: PaperSweeps | None = None
+        self._topo: dict[str, Topology] = {}
+        self._parts: dict[str, SweptPart] = {}
+        if shapes is None:
+            self._paper = PaperSweeps(every, {i: self._shrunk(m) for i, m in every.items()})
+        else:  # one shape's offset and BVH serve all its parts (planning.part_shapes)
+            self._topo = {**shapes.topo, **{i: Topology(m.faces, len(m.vertices)) for i, m in self._obstacles.items()}}
+            for i, m in every.items():
+                shrunk, frame = shapes.shrunk(i, self.tolerance_m) if i in shapes.meshes else (self._shrunk(m), None)
+                self._parts[i] = SweptPart.of(shrunk, m, self._topo[i], frame)
         self._overlaps: dict[frozenset[str], tuple[SweptPart, SweptPart, float]] = {}
         for i, part in self._parts.items():  # axis-aligned tests need only the triangles near a partner
             partners = [o for k, o in self._parts.items() if k != i]

@@ -94,6 +94,17 @@ def segments_cross(part: SweptPart, p0: np.ndarray, p1: np.ndarray) -> bool:
     return False
 
 
+class SharedModel:
+    """One BVH of a shape [m, its own frame], built on first use, for every part of that shape."""
+
+    def __init__(self, vertices: np.ndarray, faces: np.ndarray) -> None:
+        self.vertices, self.faces = vertices, faces
+
+    @functools.cached_property
+    def model(self) -> fcl.BVHModel:
+        return fcl_model(self.vertices, self.faces)
+
+
 @dataclass
 class SweptPart:
     """One part ready for sweeps: its (shrunk) mesh, BVH object, one vertex per piece, and the
@@ -119,11 +130,16 @@ class SweptPart:
     near: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     """Set by `restrict`: the partners' boxes (lows, highs: k x 3) and which triangles meet
     one of them on at least two axes."""
+    frame: tuple[SharedModel, np.ndarray] | None = None
+    """A BVH shared with other parts of the same shape, in the shape's own frame, and this
+    part's pose (4 x 4): `obj` places it there instead of building one of its own."""
 
     @classmethod
-    def of(cls, mesh: trimesh.Trimesh, topology: trimesh.Trimesh | None = None, topo: Topology | None = None) -> SweptPart:
+    def of(cls, mesh: trimesh.Trimesh, topology: trimesh.Trimesh | None = None, topo: Topology | None = None,
+           frame: tuple[SharedModel, np.ndarray] | None = None) -> SweptPart:
         """`topology`: a mesh with the same faces (the one `mesh` was shrunk from); `topo`:
-        its `Topology` if known (found once, it serves every offset of the mesh)."""
+        its `Topology` if known (found once, it serves every offset of the mesh); `frame`:
+        see the field."""
         v, f = np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces)
         top = topology if topology is not None and np.array_equal(np.asarray(topology.faces), f) else mesh
         if topo is None or topo.face_count != len(f) or (top is mesh and topology is not None):
@@ -135,7 +151,7 @@ class SweptPart:
         pad = 1e-9 * float(np.max(np.abs(np.concatenate([lo, hi])))) + 1e-300
         tlo, thi = triangle_boxes(tri, pad)
         seeds = np.unique(v[f[first, 0]], axis=0)  # pieces may share a first vertex
-        return cls(mesh, seeds, lo, hi, tri, tlo, thi, pad, topo.watertight, top, v, f, topo)
+        return cls(mesh, seeds, lo, hi, tri, tlo, thi, pad, topo.watertight, top, v, f, topo, frame=frame)
 
     @functools.cached_property
     def model(self) -> fcl.BVHModel:
@@ -145,7 +161,11 @@ class SweptPart:
 
     @functools.cached_property
     def obj(self) -> fcl.CollisionObject:
-        """The part's collision object at the identity (the BVH `model`)."""
+        """The part's collision object where it stands (the BVH `model` at the identity, or
+        the shared one of `frame` at the part's pose)."""
+        if self.frame is not None:
+            shared, pose = self.frame
+            return fcl.CollisionObject(shared.model, fcl.Transform(pose[:3, :3], pose[:3, 3]))
         return fcl.CollisionObject(self.model, fcl.Transform())
 
     def restrict(self, lows: np.ndarray, highs: np.ndarray) -> None:
@@ -307,13 +327,14 @@ def _first_hit(moving: SweptPart, other: SweptPart, w: np.ndarray, offsets: list
     mine, theirs = moving.collider(w, other.lo, other.hi), other.collider(w, moving.lo, moving.hi)
     if mine is None or theirs is None or not offsets:
         return None
+    start = mine.getTranslation()
     try:
         for s in offsets:
-            mine.setTranslation(s * w)
+            mine.setTranslation(start + s * w)
             if fcl.collide(mine, theirs, req, fcl.CollisionResult()):
                 return s
     finally:
-        mine.setTranslation(np.zeros(3))
+        mine.setTranslation(start)
     return None
 
 
