@@ -96,8 +96,13 @@ class JoinResult:
     motion: Literal["translate", "screw"] = "translate"
 
 
+_AXIS_NAMES = {a: n for n, a in AXES}
+
+
 def direction_name(d: Vec) -> str:
     """'-z' for an axis direction, else '(x, y, z)'."""
+    if d in _AXIS_NAMES:
+        return _AXIS_NAMES[d]
     for n, a in AXES:
         if abs(a[0] - d[0]) < 1e-8 and abs(a[1] - d[1]) < 1e-8 and abs(a[2] - d[2]) < 1e-8:
             return n
@@ -208,7 +213,7 @@ class FeasibilityChecker:
             out += [a for _, a in AXES]
         unique: list[Vec] = []
         for d in out:
-            if not any(float(np.dot(d, u)) > 1 - 1e-9 for u in unique):
+            if not any(d[0] * u[0] + d[1] * u[1] + d[2] * u[2] > 1 - 1e-9 for u in unique):
                 unique.append(d)
         return unique
 

@@ -108,7 +108,13 @@ def prepare_topology(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trime
     snapped = np.round(vertices / (scale * 1e-9)) * (scale * 1e-9)
     index, inverse = _unique_rows(snapped)
     welded = trimesh.Trimesh(vertices[index], inverse[faces], process=False)
-    keep = welded.nondegenerate_faces(height=scale * 1e-12) & welded.unique_faces()
+    # trimesh's nondegenerate_faces(height) & unique_faces(), from the arrays at hand
+    tri = vertices[index][inverse[faces]]
+    keep = trimesh.triangles.nondegenerate(tri, areas=trimesh.triangles.area(crosses=trimesh.triangles.cross(tri)),
+                                           height=scale * 1e-12)
+    first = np.zeros(len(faces), dtype=bool)
+    first[trimesh.grouping.unique_rows(np.sort(inverse[faces], axis=1))[0]] = True
+    keep &= first
     dropped = int(len(keep) - np.count_nonzero(keep))
     if not np.any(keep):
         raise MeshUnusable(file, f"part '{part}': the mesh has no solid (all {len(keep)} faces have zero area)")
@@ -172,7 +178,30 @@ def orient_shells(mesh: trimesh.Trimesh) -> int:
     return sum(1 for d in depths if d % 2 == 0)
 
 
-def shrink(mesh: trimesh.Trimesh, offset: float) -> trimesh.Trimesh:
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product of n x 3 arrays: `np.cross`'s arithmetic, without its set-up."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+def face_normals(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
+    """Angle-weighted vertex normals and unit face normals of `mesh`, computed from its
+    faces with trimesh's own functions (what `vertex_normals` and `face_normals` give for a
+    mesh without normals loaded from its file), without trimesh's cache checks."""
+    v, f = np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces)
+    tri = v[f]
+    unit, valid = trimesh.triangles.normals(tri)
+    fn = unit if valid.all() else np.zeros((len(tri), 3))
+    if not valid.all():
+        fn[valid] = unit
+    vn = trimesh.geometry.weighted_vertex_normals(len(v), f, fn, trimesh.triangles.angles(tri))
+    return vn, fn
+
+
+def shrink(mesh: trimesh.Trimesh, offset: float, own_normals: bool = False) -> trimesh.Trimesh:
     """`mesh` offset inward by `offset` [m] along its vertex normals, never outward.
 
     Each vertex moves far enough that every face plane around it moves in by `offset` (at a
@@ -181,12 +210,16 @@ def shrink(mesh: trimesh.Trimesh, offset: float) -> trimesh.Trimesh:
     eight times), so the surface never folds out through itself on fine meshes. A face plane
     therefore moves in by `offset` or less, and always by more than nothing: faces that touch
     come apart, faces that overlap by more than about twice `offset` still meet.
+    `own_normals`: use the normals computed from the faces (`face_normals`) even where the
+    mesh holds others loaded from its file.
     """
     if offset <= 0:
         return mesh
     v0 = np.asarray(mesh.vertices)
-    vn = np.asarray(mesh.vertex_normals)
-    fn = np.asarray(mesh.face_normals)
+    if own_normals:
+        vn, fn = face_normals(mesh)
+    else:
+        vn, fn = np.asarray(mesh.vertex_normals), np.asarray(mesh.face_normals)
     faces = np.asarray(mesh.faces)
     cos = np.ones(len(v0))
     shortest = np.full(len(v0), np.inf)
@@ -199,7 +232,7 @@ def shrink(mesh: trimesh.Trimesh, offset: float) -> trimesh.Trimesh:
     for _ in range(8):
         v = v0 - step[:, None] * vn
         tri = v[faces]
-        turned = np.einsum("ij,ij->i", np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn) <= 0
+        turned = np.einsum("ij,ij->i", _cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn) <= 0
         if not np.any(turned):
             break
         step[np.unique(faces[turned])] *= 0.5

@@ -78,7 +78,7 @@ class PartShapes:
         BVH of its shape's offset with the part's pose (`SweptPart.frame`)."""
         shape, pose = self._shape[part], self._pose[part]
         if offset not in shape.shrunk:
-            local = shrink(shape.mesh, offset)
+            local = shrink(shape.mesh, offset, own_normals=True)  # a prepared mesh has no loaded normals
             shape.shrunk[offset] = (local, SharedModel(np.asarray(local.vertices, dtype=float), np.asarray(local.faces)))
         local, model = shape.shrunk[offset]
         return placed(local, pose), (model, pose)
