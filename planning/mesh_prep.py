@@ -140,11 +140,13 @@ def prepare_topology(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trime
             watertight = True
             issues.append(MeshIssue(part, file, f"was not closed ({holes} open edges); its holes were filled"))
     if watertight:
+        volume = None
         if pieces > 1:
             pieces = orient_shells(welded)
-        elif _volume(welded) < 0:
-            welded.invert()
-        if _volume(welded) <= 0:
+        elif (volume := _volume(welded)) < 0:
+            welded.invert()  # every tetrahedron's sign flips: the volume is exactly negated
+            volume = -volume
+        if (_volume(welded) if volume is None else volume) <= 0:
             issues.append(MeshIssue(part, file, "encloses no volume (zero or negative volume)"))
     else:
         open_edges = len(Topology(welded.faces, len(welded.vertices)).open_edges)
