@@ -61,3 +61,61 @@ def segment_pairs(tri: np.ndarray, origin: np.ndarray, direction: np.ndarray, ep
     v = np.einsum("ij,ij->i", q, direction) * inv
     t = np.einsum("ij,ij->i", e2, q) * inv
     return np.where(ok & (u >= 0) & (v >= 0) & (u + v <= 1), t, np.inf)
+
+
+def boxes_meeting_any(alo: np.ndarray, ahi: np.ndarray, blo: np.ndarray, bhi: np.ndarray, drop: int,
+                      work: float = 8.0) -> np.ndarray | None:
+    """Which boxes [alo[i], ahi[i]] (n x 3) meet at least one box [blo[j], bhi[j]] (m x 3),
+    or None if that would take more than about `work` x (n + m) grid entries or box pairs
+    (then nothing is known: the caller keeps every box). The boxes are binned in a uniform
+    grid over the two axes other than `drop` (an axis along which the a-boxes may be long),
+    and only boxes sharing a cell are compared, on all three axes."""
+    if not len(alo) or not len(blo):
+        return np.zeros(len(alo), dtype=bool)
+    near_a = np.all(blo <= ahi.max(axis=0), axis=1) & np.all(bhi >= alo.min(axis=0), axis=1)
+    blo, bhi = blo[near_a], bhi[near_a]  # only the b-boxes that meet the a-boxes' hull
+    if not len(blo):
+        return np.zeros(len(alo), dtype=bool)
+    max_cells = int(work * (len(alo) + len(blo))) + 1000
+    axes = [i for i in range(3) if i != drop]
+    lo = np.maximum(alo[:, axes].min(axis=0), blo[:, axes].min(axis=0))
+    # cell size: the median box size, doubled while the boxes would fill too many cells
+    size = np.concatenate([ahi[:, axes] - alo[:, axes], bhi[:, axes] - blo[:, axes]]).max(axis=1)
+    h = max(float(np.median(size)), 1e-12)
+    spans = np.concatenate([alo[:, axes], blo[:, axes]]), np.concatenate([ahi[:, axes], bhi[:, axes]])
+    for _ in range(8):
+        n = np.floor((spans[1] - lo) / h) - np.maximum(np.floor((spans[0] - lo) / h), -1) + 1
+        if float(np.sum(n[:, 0] * n[:, 1])) <= max_cells:
+            break
+        h *= 2.0
+
+    def cells(low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        i0 = np.floor((low[:, axes] - lo) / h).astype(np.int64)
+        i1 = np.floor((high[:, axes] - lo) / h).astype(np.int64)
+        i0, i1 = np.maximum(i0, -1), np.maximum(i1, -1)
+        n = (i1 - i0 + 1)
+        count = n[:, 0] * n[:, 1]
+        if int(count.sum()) > max_cells:
+            return None
+        owner = np.repeat(np.arange(len(low)), count)
+        k = np.arange(len(owner)) - np.repeat(np.cumsum(count) - count, count)
+        cx = i0[owner, 0] + k // n[owner, 1]
+        cy = i0[owner, 1] + k % n[owner, 1]
+        return (cx + 1) * (1 << 31) + (cy + 1), owner
+
+    ca, cb = cells(alo, ahi), cells(blo, bhi)
+    if ca is None or cb is None:
+        return None
+    (ka, oa), (kb, ob) = ca, cb
+    order = np.argsort(kb, kind="stable")
+    kb, ob = kb[order], ob[order]
+    start, stop = np.searchsorted(kb, ka, "left"), np.searchsorted(kb, ka, "right")
+    count = stop - start
+    if int(count.sum()) > max_cells:
+        return None
+    i = np.repeat(oa, count)
+    j = ob[np.repeat(start, count) + (np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count))]
+    meets = np.all(alo[i] <= bhi[j], axis=1) & np.all(ahi[i] >= blo[j], axis=1)
+    out = np.zeros(len(alo), dtype=bool)
+    out[i[meets]] = True
+    return out

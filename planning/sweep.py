@@ -35,11 +35,15 @@ import trimesh
 
 from planning.feasibility_paper import _RAY
 from planning.mesh_prep import Topology
+from planning.raycast import boxes_meeting_any, ray_triangles, segment_pairs, triangle_boxes
 from planning.raycast import near as boxes_meeting
-from planning.raycast import ray_triangles, segment_pairs, triangle_boxes
 
 Vec = tuple[float, float, float]
 _PARALLEL = 1e-9
+SOUP_CULL_FROM = 4000
+"""Swept soups of at least this many triangles are culled triangle by triangle against the
+parts' triangles (`boxes_meeting_any`) before their BVH is built; a smaller BVH is cheaper
+to build than to cull for."""
 
 
 def fcl_model(vertices: np.ndarray, faces: np.ndarray) -> fcl.BVHModel:
@@ -309,6 +313,15 @@ def sweep_hits(moving: SweptPart, others: dict[str, SweptPart], w: Vec, start: b
     todo = [k for k in others if k in near and k not in hits]
     # only the quads whose boxes meet a part still to test can touch it
     verts, faces = swept_soup(moving, wv, length, np.array([others[k].lo for k in todo]), np.array([others[k].hi for k in todo]))
+    if len(faces) >= SOUP_CULL_FROM:  # and only those whose boxes meet one of those parts' triangles' boxes
+        qlo, qhi = triangle_boxes(verts[faces], moving.pad)
+        keep = np.zeros(len(faces), dtype=bool)
+        for k in todo:
+            o = others[k]
+            near_k = np.all(qlo <= o.hi, axis=1) & np.all(qhi >= o.lo, axis=1)
+            met = boxes_meeting_any(qlo[near_k], qhi[near_k], o.tlo, o.thi, int(np.argmax(np.abs(wv))))
+            keep[np.flatnonzero(near_k)[met] if met is not None else near_k] = True
+        faces = faces[keep]
     obj = fcl_object(verts, faces) if len(faces) else None
     req = fcl.CollisionRequest()
     for k in todo:

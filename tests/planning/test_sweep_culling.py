@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 from planning.feasibility_paper import inside
-from planning.raycast import ray_triangles, segment_pairs
+from planning.raycast import boxes_meeting_any, ray_triangles, segment_pairs
 from planning.sweep import SweptPart, contains, segments_cross, sweep_hits
 
 
@@ -79,3 +79,65 @@ def test_culled_soup_finds_the_same_blockers_as_stepping() -> None:
                 break
     bar.obj.setTranslation(np.zeros(3))
     assert set(found) == stepped == {"post0", "post3"}
+
+
+def test_boxes_meeting_any_is_the_brute_force_answer() -> None:
+    """The grid join of `boxes_meeting_any` against every pair of boxes, with boxes long along
+    the dropped axis (as swept quads are) and boxes of very different sizes."""
+    rng = np.random.default_rng(4)
+    answered = 0
+    for trial in range(120):
+        n, m, drop = int(rng.integers(1, 250)), int(rng.integers(1, 250)), int(rng.integers(0, 3))
+        alo = rng.uniform(0, 1, (n, 3))
+        ahi = alo + rng.uniform(0, 0.05, (n, 3)) * rng.choice([0.1, 1.0, 4.0], (n, 1))
+        ahi[:, drop] += rng.uniform(0, 1.5, n)
+        blo = rng.uniform(-0.2, 1.1, (m, 3))
+        bhi = blo + rng.uniform(0, 0.05, (m, 3))
+        got = boxes_meeting_any(alo, ahi, blo, bhi, drop)
+        want = np.array([np.any(np.all(alo[i] <= bhi, axis=1) & np.all(ahi[i] >= blo, axis=1)) for i in range(n)])
+        if got is not None:  # None: too much work, the caller keeps every box
+            answered += 1
+            assert np.array_equal(got, want), trial
+    assert answered > 100
+
+
+@pytest.mark.parametrize("lid", [False, True])
+def test_soup_culled_by_triangles_finds_what_stepping_finds(monkeypatch: pytest.MonkeyPatch, lid: bool) -> None:
+    """A peg pulled up out of a tube with clearance (free), and under a lid (blocked):
+    with the soups culled triangle by triangle (SOUP_CULL_FROM = 0) and without, the verdict
+    is the one a fine stepwise fcl sweep gives, and the culled soup is the smaller."""
+    import manifold3d as mf
+
+    import planning.sweep as sweep
+
+    def solid(m: trimesh.Trimesh) -> mf.Manifold:
+        return mf.Manifold(mf.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
+                                   tri_verts=np.asarray(m.faces, dtype=np.uint32)))
+
+    peg = trimesh.creation.cylinder(radius=0.004, height=0.03, sections=64)
+    hole = trimesh.creation.cylinder(radius=0.0045, height=0.03, sections=64)
+    tube = trimesh.creation.cylinder(radius=0.008, height=0.02, sections=64)
+    cut = (solid(tube) - solid(hole)).to_mesh()
+    others = {"tray": SweptPart.of(trimesh.Trimesh(np.asarray(cut.vert_properties)[:, :3], np.asarray(cut.tri_verts)))}
+    if lid:
+        cap = trimesh.creation.box([0.02, 0.02, 0.002])
+        cap.apply_translation([0.0, 0.0, 0.03])
+        others["lid"] = SweptPart.of(cap)
+    moving = SweptPart.of(peg)
+    stepped = set()
+    for name, o in others.items():
+        for s in np.arange(0.0, 0.06, 0.0005):
+            moving.obj.setTranslation(np.array([0.0, 0.0, s]))
+            if fcl.collide(moving.obj, o.obj, fcl.CollisionRequest(), fcl.CollisionResult()):
+                stepped.add(name)
+                break
+    moving.obj.setTranslation(np.zeros(3))
+    assert stepped == ({"lid"} if lid else set())
+    real = sweep.fcl_object
+    sizes: dict[int, int] = {}
+    for cull_from in (0, 10**9):
+        monkeypatch.setattr(sweep, "SOUP_CULL_FROM", cull_from)
+        monkeypatch.setattr(sweep, "fcl_object", lambda v, f, c=cull_from: sizes.__setitem__(c, len(f)) or real(v, f))
+        found, _ = sweep_hits(moving, others, (0.0, 0.0, 1.0))
+        assert set(found) == stepped
+    assert sizes.get(0, 0) < sizes[10**9]
