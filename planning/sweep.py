@@ -17,10 +17,12 @@ Both meshes are the checker's shrunk meshes (offset inward by the tolerance), so
 only touch, or slide along each other, do not count as a collision (see `docs/sequences.md`).
 `T` is where m's bounding box, moving on, can no longer meet b's (`clear_length`).
 
-Cost (python-fcl's BVH build is most of it): a quad triangle whose bounding box misses every
-part still to be tested cannot meet one, so only the others go into the soup's BVH; a ray or
-segment is tested only against the triangles whose boxes its own box meets. Neither changes
-a verdict. Three sample poses near the start (`_probe`) find most blocked directions before
+Cost (python-fcl's BVH build is most of it): a quad whose bounding box misses every part
+still to be tested cannot meet one, so only the others are built, and in a large soup only
+the triangles whose boxes meet one of those parts' triangles' boxes go into its BVH; a
+part's own BVH for tests along a coordinate axis holds only its triangles near a partner
+(`SweptPart.restrict`); a ray or segment is tested only against the triangles whose boxes
+its own box meets. None changes a verdict. Three sample poses near the start (`_probe`) find most blocked directions before
 any soup is built.
 """
 
