@@ -141,3 +141,55 @@ def test_soup_culled_by_triangles_finds_what_stepping_finds(monkeypatch: pytest.
         found, _ = sweep_hits(moving, others, (0.0, 0.0, 1.0))
         assert set(found) == stepped
     assert sizes.get(0, 0) < sizes[10**9]
+
+
+def test_restricted_bvhs_give_the_whole_bvhs_answers() -> None:
+    """Parts whose axis-aligned tests use BVHs of only the triangles near a partner
+    (`SweptPart.restrict`) meet, along every axis and an oblique direction, exactly the parts
+    that unrestricted copies meet; a partner box not listed gets the whole BVH."""
+    rng = np.random.default_rng(5)
+    meshes = {}
+    for i in range(6):  # over one corner of a finely meshed plate, some touching it
+        m = trimesh.creation.icosphere(subdivisions=3, radius=float(rng.uniform(0.01, 0.02)))
+        m.apply_translation([*rng.uniform(-0.09, -0.04, 2), float(rng.uniform(-0.035, 0.0))])
+        meshes[f"p{i}"] = m
+    plate = trimesh.creation.box([0.2, 0.2, 0.01])
+    for _ in range(4):
+        plate = plate.subdivide()
+    plate.apply_translation([0.0, 0.0, -0.06])
+    meshes["plate"] = plate
+    whole = {k: SweptPart.of(m) for k, m in meshes.items()}
+    cut = {k: SweptPart.of(m) for k, m in meshes.items()}
+    for k, part in cut.items():
+        partners = [o for j, o in cut.items() if j != k]
+        part.restrict(np.array([o.lo for o in partners]), np.array([o.hi for o in partners]))
+    assert any(p.near is not None and not p.near[2].all() for p in cut.values())  # something was left out
+    oblique = tuple(np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5]))
+    blocked = 0
+    for k in meshes:
+        for w in [(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, 1.0), (0.0, 0.0, -1.0), oblique]:
+            a = sweep_hits(whole[k], {j: o for j, o in whole.items() if j != k}, w, start=True)[0]
+            b = sweep_hits(cut[k], {j: o for j, o in cut.items() if j != k}, w, start=True)[0]
+            assert a == b, (k, w)
+            blocked += bool(a)
+    assert 0 < blocked < 7 * len(meshes)
+    far = cut["plate"]
+    assert far.collider(np.array([0.0, 0.0, 1.0]), np.full(3, -1.0), np.full(3, 1.0)) is far.obj  # a box not listed
+
+
+def test_restricted_bvh_keeps_what_a_partner_moving_along_an_axis_meets() -> None:
+    """A cube above a narrow, finely meshed bar, wider than it (no corner of the cube is over
+    the bar, so the segment tests cannot see the bar): lowered, it meets the bar, which only
+    the bar's triangles under it (not overlapping the cube's box in height) can show."""
+    bar = trimesh.creation.box([0.2, 0.004, 0.004])
+    for _ in range(3):
+        bar = bar.subdivide()
+    cube = trimesh.creation.box([0.02, 0.02, 0.02])
+    cube.apply_translation([0.05, 0.0, 0.02])
+    parts = {"bar": SweptPart.of(bar), "cube": SweptPart.of(cube)}
+    for k, part in parts.items():
+        other = parts["cube" if k == "bar" else "bar"]
+        part.restrict(other.lo[None], other.hi[None])
+    assert parts["bar"].near is not None and 0 < parts["bar"].near[2].sum() < 0.2 * len(parts["bar"].tri)
+    assert sweep_hits(parts["cube"], {"bar": parts["bar"]}, (0.0, 0.0, -1.0))[0] == ("bar",)
+    assert sweep_hits(parts["cube"], {"bar": parts["bar"]}, (0.0, 0.0, 1.0))[0] == ()
