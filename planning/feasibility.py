@@ -36,7 +36,8 @@ import trimesh
 from fcm.design import Design, Joint
 from planning.feasibility_paper import PaperSweeps, inside
 from planning.liaison import placed_meshes
-from planning.mesh_prep import MeshIssue, prepare, shrink
+from planning.mesh_prep import MeshIssue, Topology, shrink
+from planning.part_shapes import PartShapes
 from planning.sweep import SweptPart, overlap, overlap_depth, sampled_hit, sweep_hits
 
 __all__ = ["AXES", "FeasibilityChecker", "FeasibilityOptions", "JoinResult", "inside"]
@@ -95,8 +96,13 @@ class JoinResult:
     motion: Literal["translate", "screw"] = "translate"
 
 
+_AXIS_NAMES = {a: n for n, a in AXES}
+
+
 def direction_name(d: Vec) -> str:
     """'-z' for an axis direction, else '(x, y, z)'."""
+    if d in _AXIS_NAMES:
+        return _AXIS_NAMES[d]
     for n, a in AXES:
         if abs(a[0] - d[0]) < 1e-8 and abs(a[1] - d[1]) < 1e-8 and abs(a[2] - d[2]) < 1e-8:
             return n
@@ -127,17 +133,14 @@ class FeasibilityChecker:
         self.design = design
         self.options = options or FeasibilityOptions()
         self.memoise = memoise
-        raw = placed_meshes(design, design_file)
-        self._ids = list(raw)
+        self._ids = [p.id for p in design.parts]
         self.issues: list[MeshIssue] = []
-        if self.options.method == "paper":
-            meshes = raw
+        shapes = None if self.options.method == "paper" else PartShapes(design, design_file)
+        if shapes is None:
+            meshes = placed_meshes(design, design_file)
         else:
-            files = {p.id: p.mesh for p in design.parts}
-            meshes = {}
-            for pid, mesh in raw.items():
-                meshes[pid], found = prepare(mesh, pid, files[pid])
-                self.issues += found
+            meshes = shapes.meshes
+            self.issues += shapes.issues
         self._meshes = meshes
         self._diag = {i: float(np.linalg.norm(m.extents)) for i, m in meshes.items()}
         for p in design.parts:
@@ -150,10 +153,20 @@ class FeasibilityChecker:
             else float(opt_tol) * design.unit_scale
         self._obstacles = dict(obstacles or {})
         every = {**meshes, **self._obstacles}
-        shrunk = {i: self._shrunk(m) for i, m in every.items()}
-        self._paper = PaperSweeps(every, shrunk) if self.options.method == "paper" else None
-        self._parts = {i: SweptPart.of(m, every[i]) for i, m in shrunk.items()} if self._paper is None else {}
+        self._paper: PaperSweeps | None = None
+        self._topo: dict[str, Topology] = {}
+        self._parts: dict[str, SweptPart] = {}
+        if shapes is None:
+            self._paper = PaperSweeps(every, {i: self._shrunk(m) for i, m in every.items()})
+        else:  # one shape's offset and BVH serve all its parts (planning.part_shapes)
+            self._topo = {**shapes.topo, **{i: Topology(m.faces, len(m.vertices)) for i, m in self._obstacles.items()}}
+            for i, m in every.items():
+                shrunk, frame = shapes.shrunk(i, self.tolerance_m) if i in shapes.meshes else (self._shrunk(m), None)
+                self._parts[i] = SweptPart.of(shrunk, m, self._topo[i], frame)
         self._overlaps: dict[frozenset[str], tuple[SweptPart, SweptPart, float]] = {}
+        for i, part in self._parts.items():  # axis-aligned tests need only the triangles near a partner
+            partners = [o for k, o in self._parts.items() if k != i]
+            part.restrict(np.array([o.lo for o in partners]).reshape(-1, 3), np.array([o.hi for o in partners]).reshape(-1, 3))
         if self._paper is None:
             self._find_overlaps({**meshes, **self._obstacles})
         self._pair: dict[tuple[str, Vec], tuple[str, ...]] = {}
@@ -200,7 +213,7 @@ class FeasibilityChecker:
             out += [a for _, a in AXES]
         unique: list[Vec] = []
         for d in out:
-            if not any(float(np.dot(d, u)) > 1 - 1e-9 for u in unique):
+            if not any(d[0] * u[0] + d[1] * u[1] + d[2] * u[2] > 1 - 1e-9 for u in unique):
                 unique.append(d)
         return unique
 
@@ -211,29 +224,34 @@ class FeasibilityChecker:
     def _find_overlaps(self, meshes: dict[str, trimesh.Trimesh]) -> None:
         """Pairs whose shrunk meshes already intersect in the assembled pose: each is reported
         and checked with its own overlap depth [m] added to the tolerance (found by bisection
-        to 1 % of the depth), so that a removal that only undoes the overlap is free."""
+        to 1 % of the depth), so that a removal that only undoes the overlap is free. A pair
+        joined by a threaded joint is left out: the two are only ever tested against each
+        other by the screw test (`planning.screw`), from the assembled pose on."""
         ids = list(meshes)
+        threaded = {frozenset(j.parts) for j in self.design.joints if j.thread is not None}
         for i, a in enumerate(ids):
             for b in ids[i + 1:]:
+                if frozenset((a, b)) in threaded:
+                    continue  # only ever tested by the screw test, which tests the assembled pose itself
                 if not overlap(self._parts[a], self._parts[b]):
                     continue
                 limit = 0.25 * min(self._diag.get(a, np.inf), self._diag.get(b, np.inf), *(
                     float(np.linalg.norm(meshes[k].extents)) for k in (a, b)))
                 lo, hi = 0.0, limit
                 pa, pb = self._shrunk(meshes[a], hi), self._shrunk(meshes[b], hi)
-                if overlap(SweptPart.of(pa, meshes[a]), SweptPart.of(pb, meshes[b])):
+                if overlap(SweptPart.of(pa, meshes[a], self._topo[a]), SweptPart.of(pb, meshes[b], self._topo[b])):
                     depth = hi
                 else:
                     while hi - lo > 0.01 * hi:
                         mid = 0.5 * (lo + hi)
-                        if overlap(SweptPart.of(self._shrunk(meshes[a], mid), meshes[a]),
-                                   SweptPart.of(self._shrunk(meshes[b], mid), meshes[b])):
+                        if overlap(SweptPart.of(self._shrunk(meshes[a], mid), meshes[a], self._topo[a]),
+                                   SweptPart.of(self._shrunk(meshes[b], mid), meshes[b], self._topo[b])):
                             lo = mid
                         else:
                             hi = mid
                     depth = hi
-                self._overlaps[frozenset((a, b))] = (SweptPart.of(self._shrunk(meshes[a], depth), meshes[a]),
-                                                     SweptPart.of(self._shrunk(meshes[b], depth), meshes[b]), depth)
+                self._overlaps[frozenset((a, b))] = (SweptPart.of(self._shrunk(meshes[a], depth), meshes[a], self._topo[a]),
+                                                     SweptPart.of(self._shrunk(meshes[b], depth), meshes[b], self._topo[b]), depth)
                 file = next((p.mesh for p in self.design.parts if p.id == a), a)
                 self.issues.append(MeshIssue(a, file, f"overlaps part '{b}' by about {overlap_depth(meshes[a], meshes[b], 2 * depth) * 1e3:.3g} mm in the "
                                                       f"assembled pose (more than the tolerance "

@@ -42,20 +42,79 @@ class MeshIssue:
         return f"{self.file}: part '{self.part}': {self.what}"
 
 
+class Topology:
+    """How the faces of a triangle mesh meet, from one sort of its edges: what trimesh's
+    `is_watertight`, `is_winding_consistent`, `face_adjacency`, `face_adjacency_edges` and
+    `body_count` give, without their cache checks (which hash the arrays on every access).
+
+    edges: (3n x 2) directed edges, face i's at rows 3i..3i+2 (trimesh's `edges`);
+    watertight: every edge used by exactly two faces; winding: every edge used by two faces
+    is traversed once each way; face_adjacency: (k x 2) faces sharing an edge used by exactly
+    two (distinct) faces, and adjacency_edges (k x 2) that edge's vertices (sorted);
+    open_edges: (m x 2) sorted vertex pairs of the edges used by one face only.
+    """
+
+    def __init__(self, faces: np.ndarray, vertex_count: int) -> None:
+        faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
+        self.vertex_count, self.face_count = int(vertex_count), len(faces)
+        self.edges = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+        ordered = np.column_stack([self.edges.min(axis=1), self.edges.max(axis=1)])
+        key = ordered[:, 0] * max(1, self.vertex_count) + ordered[:, 1]
+        order = np.argsort(key)
+        k = key[order]
+        start = np.flatnonzero(np.concatenate([[True], k[1:] != k[:-1]])) if len(k) else np.zeros(0, dtype=np.int64)
+        counts = np.diff(np.concatenate([start, [len(k)]]))
+        two = start[counts == 2]
+        pairs = np.column_stack([order[two], order[two + 1]])
+        self.watertight = bool(len(k)) and 2 * len(pairs) == len(k)
+        self.winding = bool(len(k)) and bool(np.all(self.edges[pairs[:, 0], 1] == self.edges[pairs[:, 1], 0]))
+        adjacency = pairs // 3
+        distinct = adjacency[:, 0] != adjacency[:, 1]
+        self.face_adjacency = np.sort(adjacency[distinct], axis=1)
+        self.adjacency_edges = ordered[pairs[distinct, 0]]
+        self.open_edges = ordered[order[start[counts == 1]]]
+        self._labels: np.ndarray | None = None
+
+    def face_labels(self) -> np.ndarray:
+        """Each face's connected piece (faces joined across shared edges); found once."""
+        if self._labels is None:
+            n, adj = self.face_count, self.face_adjacency
+            graph = scipy.sparse.coo_matrix((np.ones(len(adj), dtype=np.int8), (adj[:, 0], adj[:, 1])), shape=(n, n))
+            self._labels = scipy.sparse.csgraph.connected_components(graph, directed=False)[1]
+        return self._labels
+
+    def bodies(self) -> int:
+        """Connected groups of vertices (an unused vertex is one): trimesh's `body_count`."""
+        n, e = self.vertex_count, self.edges
+        graph = scipy.sparse.coo_matrix((np.ones(len(e), dtype=np.int8), (e[:, 0], e[:, 1])), shape=(n, n))
+        return int(scipy.sparse.csgraph.connected_components(graph, directed=False)[0])
+
+
 def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimesh, list[MeshIssue]]:
     """A welded, cleaned, outward-wound copy of `mesh` and the issues found (see module doc).
 
     Vertices closer than 1e-9 of the mesh's bounding-box diagonal are merged (positions only).
     """
+    welded, issues, _ = prepare_topology(mesh, part, file)
+    return welded, issues
+
+
+def prepare_topology(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimesh, list[MeshIssue], Topology]:
+    """`prepare`, and the `Topology` of the mesh it returns (found once for both)."""
     issues: list[MeshIssue] = []
-    pieces_before = _pieces(mesh)
     vertices = np.asarray(mesh.vertices, dtype=float)
     faces = np.asarray(mesh.faces, dtype=np.int64)
     scale = float(np.linalg.norm(np.ptp(vertices, axis=0))) or 1.0
     snapped = np.round(vertices / (scale * 1e-9)) * (scale * 1e-9)
     index, inverse = _unique_rows(snapped)
     welded = trimesh.Trimesh(vertices[index], inverse[faces], process=False)
-    keep = welded.nondegenerate_faces(height=scale * 1e-12) & welded.unique_faces()
+    # trimesh's nondegenerate_faces(height) & unique_faces(), from the arrays at hand
+    tri = vertices[index][inverse[faces]]
+    keep = trimesh.triangles.nondegenerate(tri, areas=trimesh.triangles.area(crosses=trimesh.triangles.cross(tri)),
+                                           height=scale * 1e-12)
+    first = np.zeros(len(faces), dtype=bool)
+    first[trimesh.grouping.unique_rows(np.sort(inverse[faces], axis=1))[0]] = True
+    keep &= first
     dropped = int(len(keep) - np.count_nonzero(keep))
     if not np.any(keep):
         raise MeshUnusable(file, f"part '{part}': the mesh has no solid (all {len(keep)} faces have zero area)")
@@ -63,29 +122,41 @@ def prepare(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trimesh.Trimes
         welded.update_faces(keep)
         welded.remove_unreferenced_vertices()
         issues.append(MeshIssue(part, file, f"{dropped} degenerate or duplicate faces removed"))
-    pieces = welded.body_count
+    topo = Topology(welded.faces, len(welded.vertices))
+    pieces = topo.bodies()
+    # with no vertex merged and no face dropped the welded mesh is the loaded one renumbered:
+    # it has as many pieces (body_count also counts unused vertices, so never fewer)
+    pieces_before = _pieces(mesh) if dropped or len(index) < len(vertices) else 0
     if pieces_before > pieces:
         issues.append(MeshIssue(part, file, f"loaded as {pieces_before} pieces (duplicated vertices on seams); "
                                             f"welded by position into {pieces}"))
-    trimesh.repair.fix_winding(welded)
-    if not welded.is_watertight:
-        holes = len(trimesh.grouping.group_rows(welded.edges_sorted, require_count=1))
+    faces_before = np.array(welded.faces)
+    if not topo.winding:
+        trimesh.repair.fix_winding(welded)
+    watertight = topo.watertight  # flipping faces keeps every edge's use count
+    if not watertight:
+        holes = len(topo.open_edges)
         if trimesh.repair.fill_holes(welded) and welded.is_watertight:
+            watertight = True
             issues.append(MeshIssue(part, file, f"was not closed ({holes} open edges); its holes were filled"))
-    if welded.is_watertight:
+    if watertight:
+        volume = None
         if pieces > 1:
             pieces = orient_shells(welded)
-        elif welded.volume < 0:
-            welded.invert()
-        if welded.volume <= 0:
+        elif (volume := _volume(welded)) < 0:
+            welded.invert()  # every tetrahedron's sign flips: the volume is exactly negated
+            volume = -volume
+        if (_volume(welded) if volume is None else volume) <= 0:
             issues.append(MeshIssue(part, file, "encloses no volume (zero or negative volume)"))
     else:
-        open_edges = len(trimesh.grouping.group_rows(welded.edges_sorted, require_count=1))
+        open_edges = len(Topology(welded.faces, len(welded.vertices)).open_edges)
         issues.append(MeshIssue(part, file, f"not a closed surface ({open_edges} open edges after welding); "
                                             "parts wholly inside it cannot be detected"))
     if pieces > 1:
         issues.append(MeshIssue(part, file, f"holds {pieces} disconnected bodies"))
-    return welded, issues
+    if not np.array_equal(np.asarray(welded.faces), faces_before):  # re-wound, inverted or filled
+        topo = Topology(welded.faces, len(welded.vertices))
+    return welded, issues, topo
 
 
 def orient_shells(mesh: trimesh.Trimesh) -> int:
@@ -109,7 +180,30 @@ def orient_shells(mesh: trimesh.Trimesh) -> int:
     return sum(1 for d in depths if d % 2 == 0)
 
 
-def shrink(mesh: trimesh.Trimesh, offset: float) -> trimesh.Trimesh:
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product of n x 3 arrays: `np.cross`'s arithmetic, without its set-up."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
+
+
+def face_normals(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
+    """Angle-weighted vertex normals and unit face normals of `mesh`, computed from its
+    faces with trimesh's own functions (what `vertex_normals` and `face_normals` give for a
+    mesh without normals loaded from its file), without trimesh's cache checks."""
+    v, f = np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces)
+    tri = v[f]
+    unit, valid = trimesh.triangles.normals(tri)
+    fn = unit if valid.all() else np.zeros((len(tri), 3))
+    if not valid.all():
+        fn[valid] = unit
+    vn = trimesh.geometry.weighted_vertex_normals(len(v), f, fn, trimesh.triangles.angles(tri))
+    return vn, fn
+
+
+def shrink(mesh: trimesh.Trimesh, offset: float, own_normals: bool = False) -> trimesh.Trimesh:
     """`mesh` offset inward by `offset` [m] along its vertex normals, never outward.
 
     Each vertex moves far enough that every face plane around it moves in by `offset` (at a
@@ -118,12 +212,16 @@ def shrink(mesh: trimesh.Trimesh, offset: float) -> trimesh.Trimesh:
     eight times), so the surface never folds out through itself on fine meshes. A face plane
     therefore moves in by `offset` or less, and always by more than nothing: faces that touch
     come apart, faces that overlap by more than about twice `offset` still meet.
+    `own_normals`: use the normals computed from the faces (`face_normals`) even where the
+    mesh holds others loaded from its file.
     """
     if offset <= 0:
         return mesh
     v0 = np.asarray(mesh.vertices)
-    vn = np.asarray(mesh.vertex_normals)
-    fn = np.asarray(mesh.face_normals)
+    if own_normals:
+        vn, fn = face_normals(mesh)
+    else:
+        vn, fn = np.asarray(mesh.vertex_normals), np.asarray(mesh.face_normals)
     faces = np.asarray(mesh.faces)
     cos = np.ones(len(v0))
     shortest = np.full(len(v0), np.inf)
@@ -136,11 +234,19 @@ def shrink(mesh: trimesh.Trimesh, offset: float) -> trimesh.Trimesh:
     for _ in range(8):
         v = v0 - step[:, None] * vn
         tri = v[faces]
-        turned = np.einsum("ij,ij->i", np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn) <= 0
+        turned = np.einsum("ij,ij->i", _cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn) <= 0
         if not np.any(turned):
             break
         step[np.unique(faces[turned])] *= 0.5
     return trimesh.Trimesh(v0 - step[:, None] * vn, mesh.faces, process=False)
+
+
+def _volume(mesh: trimesh.Trimesh) -> float:
+    """Signed volume [m^3] of a closed mesh (positive when wound outward): the sum of the
+    tetrahedra its faces span with the origin (what trimesh's mass properties give, without
+    the inertia it also computes)."""
+    tri = np.asarray(mesh.vertices)[np.asarray(mesh.faces)]
+    return float(np.einsum("ij,ij->", tri[:, 0], np.cross(tri[:, 1], tri[:, 2]))) / 6.0
 
 
 def _unique_rows(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -17,10 +17,12 @@ Both meshes are the checker's shrunk meshes (offset inward by the tolerance), so
 only touch, or slide along each other, do not count as a collision (see `docs/sequences.md`).
 `T` is where m's bounding box, moving on, can no longer meet b's (`clear_length`).
 
-Cost (python-fcl's BVH build is most of it): a quad triangle whose bounding box misses every
-part still to be tested cannot meet one, so only the others go into the soup's BVH; a ray or
-segment is tested only against the triangles whose boxes its own box meets. Neither changes
-a verdict. Three sample poses near the start (`_probe`) find most blocked directions before
+Cost (python-fcl's BVH build is most of it): a quad whose bounding box misses every part
+still to be tested cannot meet one, so only the others are built, and in a large soup only
+the triangles whose boxes meet one of those parts' triangles' boxes go into its BVH; a
+part's own BVH for tests along a coordinate axis holds only its triangles near a partner
+(`SweptPart.restrict`); a ray or segment is tested only against the triangles whose boxes
+its own box meets. None changes a verdict. Three sample poses near the start (`_probe`) find most blocked directions before
 any soup is built.
 """
 
@@ -34,11 +36,16 @@ import numpy as np
 import trimesh
 
 from planning.feasibility_paper import _RAY
+from planning.mesh_prep import Topology
+from planning.raycast import boxes_meeting_any, ray_triangles, segment_pairs, triangle_boxes
 from planning.raycast import near as boxes_meeting
-from planning.raycast import ray_triangles, segment_pairs, triangle_boxes
 
 Vec = tuple[float, float, float]
 _PARALLEL = 1e-9
+SOUP_CULL_FROM = 4000
+"""Swept soups of at least this many triangles are culled triangle by triangle against the
+parts' triangles (`boxes_meeting_any`) before their BVH is built; a smaller BVH is cheaper
+to build than to cull for."""
 
 
 def fcl_model(vertices: np.ndarray, faces: np.ndarray) -> fcl.BVHModel:
@@ -93,6 +100,17 @@ def segments_cross(part: SweptPart, p0: np.ndarray, p1: np.ndarray) -> bool:
     return False
 
 
+class SharedModel:
+    """One BVH of a shape [m, its own frame], built on first use, for every part of that shape."""
+
+    def __init__(self, vertices: np.ndarray, faces: np.ndarray) -> None:
+        self.vertices, self.faces = vertices, faces
+
+    @functools.cached_property
+    def model(self) -> fcl.BVHModel:
+        return fcl_model(self.vertices, self.faces)
+
+
 @dataclass
 class SweptPart:
     """One part ready for sweeps: its (shrunk) mesh, BVH object, one vertex per piece, and the
@@ -102,7 +120,6 @@ class SweptPart:
     """
 
     mesh: trimesh.Trimesh
-    obj: fcl.CollisionObject
     seeds: np.ndarray
     lo: np.ndarray
     hi: np.ndarray
@@ -113,40 +130,100 @@ class SweptPart:
     watertight: bool
 
     topology: trimesh.Trimesh
-    model: fcl.BVHModel  # the BVH of `obj`, for objects at other poses
+    vertices: np.ndarray
+    faces: np.ndarray
+    topo: Topology
+    near: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    """Set by `restrict`: the partners' boxes (lows, highs: k x 3) and which triangles meet
+    one of them on at least two axes."""
+    frame: tuple[SharedModel, np.ndarray] | None = None
+    """A BVH shared with other parts of the same shape, in the shape's own frame, and this
+    part's pose (4 x 4): `obj` places it there instead of building one of its own."""
 
     @classmethod
-    def of(cls, mesh: trimesh.Trimesh, topology: trimesh.Trimesh | None = None) -> SweptPart:
-        """`topology`: a mesh with the same faces (the one `mesh` was shrunk from), whose
-        adjacency, once found, serves every offset of it."""
+    def of(cls, mesh: trimesh.Trimesh, topology: trimesh.Trimesh | None = None, topo: Topology | None = None,
+           frame: tuple[SharedModel, np.ndarray] | None = None) -> SweptPart:
+        """`topology`: a mesh with the same faces (the one `mesh` was shrunk from); `topo`:
+        its `Topology` if known (found once, it serves every offset of the mesh); `frame`:
+        see the field."""
         v, f = np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces)
         top = topology if topology is not None and np.array_equal(np.asarray(topology.faces), f) else mesh
-        labels = trimesh.graph.connected_component_labels(top.face_adjacency, node_count=len(f))
+        if topo is None or topo.face_count != len(f) or (top is mesh and topology is not None):
+            topo = Topology(f, len(v))
+        labels = topo.face_labels()
         first = np.unique(labels, return_index=True)[1]
         tri = v[f]
         lo, hi = (v.min(axis=0), v.max(axis=0)) if len(v) else (np.zeros(3), np.zeros(3))
         pad = 1e-9 * float(np.max(np.abs(np.concatenate([lo, hi])))) + 1e-300
         tlo, thi = triangle_boxes(tri, pad)
         seeds = np.unique(v[f[first, 0]], axis=0)  # pieces may share a first vertex
-        model = fcl_model(v, f)
-        return cls(mesh, fcl.CollisionObject(model, fcl.Transform()), seeds, lo, hi, tri, tlo, thi, pad,
-                   bool(top.is_watertight), top, model)
+        return cls(mesh, seeds, lo, hi, tri, tlo, thi, pad, topo.watertight, top, v, f, topo, frame=frame)
+
+    @functools.cached_property
+    def model(self) -> fcl.BVHModel:
+        """The part's BVH (built on first use: most of a part's set-up cost, and parts whose
+        boxes never meet another's, or whose every test is decided without it, never need it)."""
+        return fcl_model(self.vertices, self.faces)
+
+    @functools.cached_property
+    def obj(self) -> fcl.CollisionObject:
+        """The part's collision object where it stands (the BVH `model` at the identity, or
+        the shared one of `frame` at the part's pose)."""
+        if self.frame is not None:
+            shared, pose = self.frame
+            return fcl.CollisionObject(shared.model, fcl.Transform(pose[:3, :3], pose[:3, 3]))
+        return fcl.CollisionObject(self.model, fcl.Transform())
+
+    def restrict(self, lows: np.ndarray, highs: np.ndarray) -> None:
+        """Let tests against a partner whose box lies in one of the boxes [lows[i], highs[i]]
+        (k x 3 each) [m], moving relative to this part along a coordinate axis, use a BVH of
+        only the triangles that overlap one of those boxes on at least two of the three axes.
+
+        Sound: a partner in box B translated along axis i stays in the slab of B's extent on
+        the other two axes, and so does everything it sweeps; a triangle outside every such
+        slab cannot meet it. Any other test (an oblique direction, a partner box not listed)
+        uses the whole BVH (`collider`)."""
+        keep = np.zeros(len(self.tri), dtype=bool)
+        for lo, hi in zip(lows, highs, strict=True):
+            keep |= np.count_nonzero((self.tlo <= hi + self.pad) & (self.thi >= lo - self.pad), axis=1) >= 2
+        if np.count_nonzero(keep) > 0.7 * len(keep):
+            return  # too little to save: one whole BVH serves every test
+        self.near = (np.asarray(lows, dtype=float), np.asarray(highs, dtype=float), keep)
+
+    @functools.cached_property
+    def near_obj(self) -> fcl.CollisionObject | None:
+        """The collision object of the triangles `restrict` kept (None: none kept)."""
+        assert self.near is not None
+        faces = self.faces[self.near[2]]
+        if not len(faces):
+            return None
+        used, inverse = np.unique(faces, return_inverse=True)
+        return fcl_object(self.vertices[used], inverse.reshape(-1, 3))
+
+    def collider(self, w: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> fcl.CollisionObject | None:
+        """The collision object for a test against a partner in box [lo, hi] [m] moving
+        relative to this part along unit `w` (see `restrict`); None: nothing can be met."""
+        if self.near is not None and np.count_nonzero(w) <= 1 and \
+                np.any(np.all(self.near[0] <= lo, axis=1) & np.all(hi <= self.near[1], axis=1)):
+            return self.near_obj
+        return self.obj
 
     @functools.cached_property
     def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Vertices, face normals, face adjacency, the edges between adjacent faces and the open
         edges (what `swept_soup` reads)."""
-        m, top = self.mesh, self.topology
-        open_edges = top.edges_sorted[trimesh.grouping.group_rows(top.edges_sorted, require_count=1)]
-        return (np.asarray(m.vertices, dtype=float), np.asarray(m.face_normals), np.asarray(top.face_adjacency),
-                np.asarray(top.face_adjacency_edges), np.asarray(open_edges).reshape(-1, 2))
+        t = self.topo
+        return (self.vertices, np.asarray(self.mesh.face_normals), t.face_adjacency, t.adjacency_edges,
+                t.open_edges.reshape(-1, 2))
 
 
 def overlap(a: SweptPart, b: SweptPart) -> bool:
     """Whether two parts, as they stand, meet: surfaces crossing, or one inside the other."""
     if np.any(a.lo > b.hi) or np.any(b.lo > a.hi):
         return False
-    if fcl.collide(a.obj, b.obj, fcl.CollisionRequest(), fcl.CollisionResult()):
+    still = np.zeros(3)
+    oa, ob = a.collider(still, b.lo, b.hi), b.collider(still, a.lo, a.hi)
+    if oa is not None and ob is not None and fcl.collide(oa, ob, fcl.CollisionRequest(), fcl.CollisionResult()):
         return True
     return contains(a, b.seeds) or contains(b, a.seeds)
 
@@ -186,12 +263,14 @@ def contains(part: SweptPart, points: np.ndarray) -> bool:
     return False
 
 
-def swept_soup(part: SweptPart, w: np.ndarray, length: float) -> tuple[np.ndarray, np.ndarray]:
+def swept_soup(part: SweptPart, w: np.ndarray, length: float, lows: np.ndarray | None = None,
+               highs: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Vertices and faces of the quads that the silhouette (and open) edges of `part` sweep
     over `length` [m] along unit `w`: the part of the swept volume's boundary that neither the
-    assembled pose (checked apart, `overlap`) nor the final pose (clear of everything) holds."""
+    assembled pose (checked apart, `overlap`) nor the final pose (clear of everything) holds.
+    With `lows`, `highs` (k x 3) [m]: only the quads whose bounding boxes meet one of those
+    boxes (nothing else in the quads can meet what lies in them)."""
     v, normals, adj, adj_edges, open_edges = part.edges
-    n = len(v)
     side = normals @ w
     sign = np.where(side > _PARALLEL, 1, np.where(side < -_PARALLEL, -1, 0))
     # an edge between two faces parallel to w sweeps inside their plane, within what the
@@ -201,9 +280,22 @@ def swept_soup(part: SweptPart, w: np.ndarray, length: float) -> tuple[np.ndarra
     ev = v[edges[:, 1]] - v[edges[:, 0]]
     scale = max(float(np.max(np.linalg.norm(ev, axis=1), initial=0.0)), 1e-300)
     edges = edges[np.linalg.norm(np.cross(ev, w), axis=1) > 1e-12 * scale]
-    quads = np.vstack([np.column_stack([edges[:, 0], edges[:, 1], edges[:, 1] + n]),
-                       np.column_stack([edges[:, 0], edges[:, 1] + n, edges[:, 0] + n])])
-    return np.vstack([v, v + length * w]), quads
+    if lows is not None and highs is not None:
+        a, b = v[edges[:, 0]], v[edges[:, 1]]
+        shift = length * np.asarray(w, dtype=float)
+        qlo = np.minimum(a, b) + np.minimum(shift, 0.0) - part.pad
+        qhi = np.maximum(a, b) + np.maximum(shift, 0.0) + part.pad
+        keep = np.zeros(len(edges), dtype=bool)
+        for lo, hi in zip(lows, highs, strict=True):
+            keep |= np.all(qlo <= hi, axis=1) & np.all(qhi >= lo, axis=1)
+        edges = edges[keep]
+    used, local = np.unique(edges, return_inverse=True)
+    local = local.reshape(-1, 2)
+    n = len(used)
+    quads = np.vstack([np.column_stack([local[:, 0], local[:, 1], local[:, 1] + n]),
+                       np.column_stack([local[:, 0], local[:, 1] + n, local[:, 0] + n])])
+    base = v[used]
+    return np.vstack([base, base + length * w]), quads
 
 
 def sweep_hits(moving: SweptPart, others: dict[str, SweptPart], w: Vec, start: bool = False) -> tuple[tuple[str, ...], int]:
@@ -220,19 +312,24 @@ def sweep_hits(moving: SweptPart, others: dict[str, SweptPart], w: Vec, start: b
     hits = _probe(moving, {k: others[k] for k in near}, wv, near)
     if len(hits) == len(near):
         return tuple(k for k in others if k in hits), len(near)
-    verts, faces = swept_soup(moving, wv, length)
-    # only the triangles whose boxes meet a part still to test can touch it
-    tlo, thi = triangle_boxes(verts[faces], moving.pad)
     todo = [k for k in others if k in near and k not in hits]
-    keep = np.zeros(len(faces), dtype=bool)
-    for k in todo:
-        keep |= np.all(tlo <= others[k].hi, axis=1) & np.all(thi >= others[k].lo, axis=1)
-    used, faces = np.unique(faces[keep], return_inverse=True)
-    obj = fcl_object(verts[used], faces.reshape(-1, 3)) if len(used) else None
+    # only the quads whose boxes meet a part still to test can touch it
+    verts, faces = swept_soup(moving, wv, length, np.array([others[k].lo for k in todo]), np.array([others[k].hi for k in todo]))
+    if len(faces) >= SOUP_CULL_FROM:  # and only those whose boxes meet one of those parts' triangles' boxes
+        qlo, qhi = triangle_boxes(verts[faces], moving.pad)
+        keep = np.zeros(len(faces), dtype=bool)
+        for k in todo:
+            o = others[k]
+            near_k = np.all(qlo <= o.hi, axis=1) & np.all(qhi >= o.lo, axis=1)
+            met = boxes_meeting_any(qlo[near_k], qhi[near_k], o.tlo, o.thi, int(np.argmax(np.abs(wv))))
+            keep[np.flatnonzero(near_k)[met] if met is not None else near_k] = True
+        faces = faces[keep]
+    obj = fcl_object(verts, faces) if len(faces) else None
     req = fcl.CollisionRequest()
     for k in todo:
         o = others[k]
-        if (start and overlap(moving, o)) or (obj is not None and fcl.collide(obj, o.obj, req, fcl.CollisionResult())) \
+        target = o.collider(wv, moving.lo, moving.hi)  # the soup lies in moving's box swept along w
+        if (start and overlap(moving, o)) or (obj is not None and target is not None and fcl.collide(obj, target, req, fcl.CollisionResult())) \
                 or _piece_inside(moving, o, wv, near[k]):
             hits.add(k)
     return tuple(k for k in others if k in hits), len(near)
@@ -242,13 +339,17 @@ def _first_hit(moving: SweptPart, other: SweptPart, w: np.ndarray, offsets: list
     """The first of `offsets` [m], in order, at which `moving` translated by it along `w`
     meets `other` (fcl.collide on the shrunk meshes); None if at none."""
     req = fcl.CollisionRequest()
+    mine, theirs = moving.collider(w, other.lo, other.hi), other.collider(w, moving.lo, moving.hi)
+    if mine is None or theirs is None or not offsets:
+        return None
+    start = mine.getTranslation()
     try:
         for s in offsets:
-            moving.obj.setTranslation(s * w)
-            if fcl.collide(moving.obj, other.obj, req, fcl.CollisionResult()):
+            mine.setTranslation(start + s * w)
+            if fcl.collide(mine, theirs, req, fcl.CollisionResult()):
                 return s
     finally:
-        moving.obj.setTranslation(np.zeros(3))
+        mine.setTranslation(start)
     return None
 
 
