@@ -92,8 +92,11 @@ class Code:
     nlocals: int = 0
     instrs: list[tuple[int, Any]] = field(default_factory=list)
     spans: list[Span] = field(default_factory=list)
+    fast: list[tuple[int, Any]] | None = field(default=None, repr=False, compare=False)
+    """The interpreter's fused copy of `instrs` (`vm.quicken`), made when first run."""
 
     def emit(self, op: Op, arg: Any, span: Span) -> int:
+        self.fast = None
         self.instrs.append((int(op), arg))
         self.spans.append(span)
         return len(self.instrs) - 1
@@ -101,6 +104,7 @@ class Code:
     def patch(self, pc: int, arg: Any) -> None:
         op, _ = self.instrs[pc]
         self.instrs[pc] = (op, arg)
+        self.fast = None
 
 
 @dataclass

@@ -9,6 +9,7 @@ and a recursion limit.
 from __future__ import annotations
 
 import sys
+from operator import length_hint
 from typing import Any, TextIO
 
 from pl_lang.builtins import ARG_CHECKS, check_args
@@ -18,6 +19,7 @@ from vm.backend import Backend
 from vm.bytecode import Executable, Op
 from vm.hooks import Hooks
 from vm.limits import Limits
+from vm.quicken import FIRST_FUSED, LC_ADD
 from vm.recovery import Recovery
 from vm.scheduler import _FINISH, _PAUSE, _SLICE_END, _SUSPEND, SLICE, RunResult, Scheduler
 from vm.tasks import TRY, Block, Frame, Task, TaskState
@@ -76,7 +78,7 @@ class Machine(Recovery, Scheduler):
     def _exec(self, task: Task, limit: int) -> tuple[int, int]:
         frames = task.frames
         frame = frames[-1]
-        code = frame.instrs
+        code = frame.fast  # the instructions, some pairs fused (vm.quicken)
         pc = frame.pc
         locs = frame.locals
         stack = task.stack
@@ -86,14 +88,99 @@ class Machine(Recovery, Scheduler):
         procs = self.exe.procs
         right: Any = None
         big, nbig = _BIG, -_BIG
+        _type, _int = type, int  # locals: cheaper than builtins lookups on the hot path
         max_depth, depth_offset = self.max_depth, task.depth_offset
         op = arg = 0
         n = -1
+        it = iter(range(limit))  # the slice's counts; a fused pair takes its second with nxt
+        nxt = next
         try:
-            for n in range(limit):
+            for n in it:
                 op, arg = code[pc]
                 pc += 1
-                if op == 1:  # LOAD_LOCAL
+                if op >= 60:  # pair superinstructions (vm.quicken): the first's work, then the
+                    # second's count (StopIteration at the slice's end), pc to the second, its work
+                    if op == 61:  # LL_LC: LOAD_LOCAL a; LOAD_CONST c
+                        push(locs[arg[0]])
+                        n = nxt(it)
+                        pc += 1
+                        push(arg[1])
+                    elif op == 63:  # CMP_JUMP: LT|LE|GT|GE|EQ|NE; JUMP_IF_FALSE t
+                        right = pop()
+                        obj = stack[-1]
+                        cmp = arg[0]
+                        if _type(obj) is _int and _type(right) is _int:
+                            if cmp == 15:
+                                cond = obj < right
+                            elif cmp == 16:
+                                cond = obj <= right
+                            elif cmp == 17:
+                                cond = obj > right
+                            elif cmp == 18:
+                                cond = obj >= right
+                            else:
+                                cond = obj == right if cmp == 13 else obj != right
+                        elif cmp == 13:
+                            cond = equal(obj, right)
+                        elif cmp == 14:
+                            cond = not equal(obj, right)
+                        else:
+                            cond = compare(cmp, obj, right)
+                        stack[-1] = cond
+                        n = nxt(it)
+                        pc += 1
+                        del stack[-1]
+                        if cond is not True:
+                            if cond is False:
+                                pc = arg[1]
+                            else:
+                                raise PLRuntimeError(f"condition must be bool, not {type_name(cond)}")
+                    elif op == 60:  # LL_LL: LOAD_LOCAL a; LOAD_LOCAL b
+                        push(locs[arg[0]])
+                        n = nxt(it)
+                        pc += 1
+                        push(locs[arg[1]])
+                    elif op == 64:  # LC_ADD: LOAD_CONST c; ADD  (the push of c is skipped)
+                        n = nxt(it)
+                        pc += 1
+                        obj = stack[-1]
+                        right = arg
+                        if _type(obj) is _int:
+                            right = obj + right
+                            if (right > 1073741823 or right < -1073741823) and not nbig < right < big:
+                                self._charge_int(right)
+                        else:
+                            right = binop(6, obj, right, self._charge)
+                        stack[-1] = right
+                    elif op == 62:  # SL_LL: STORE_LOCAL a; LOAD_LOCAL b
+                        locs[arg[0]] = pop()
+                        n = nxt(it)
+                        pc += 1
+                        push(locs[arg[1]])
+                    elif op == 67 or op == 65:  # LC_MOD, LC_SUB: LOAD_CONST c; MOD|SUB
+                        n = nxt(it)
+                        pc += 1
+                        obj = stack[-1]
+                        right = arg
+                        if _type(obj) is _int:
+                            stack[-1] = obj % right if op == 67 else obj - right
+                        else:
+                            stack[-1] = binop(10 if op == 67 else 7, obj, right, self._charge)
+                    elif op == 66:  # LC_MUL: LOAD_CONST c; MUL
+                        n = nxt(it)
+                        pc += 1
+                        obj = stack[-1]
+                        right = arg
+                        if _type(obj) is _int:
+                            right = obj * right
+                            if not nbig < right < big:
+                                self._charge_int(right)
+                        else:
+                            right = binop(8, obj, right, self._charge)
+                        stack[-1] = right
+                    else:
+                        raise PLRuntimeError(f"bad opcode {op}")
+                elif op == 1:  # LOAD_LOCAL
                     push(locs[arg])
                 elif op == 0:  # LOAD_CONST
                     push(arg)
@@ -101,16 +188,17 @@ class Machine(Recovery, Scheduler):
                     locs[arg] = pop()
                 elif op == 20:  # JUMP_IF_FALSE
                     right = pop()
-                    if right is False:
-                        pc = arg
-                    elif right is not True:
-                        raise PLRuntimeError(f"condition must be bool, not {type_name(right)}")
+                    if right is not True:
+                        if right is False:
+                            pc = arg
+                        else:
+                            raise PLRuntimeError(f"condition must be bool, not {type_name(right)}")
                 elif op == 6:  # ADD
                     right = pop()
                     obj = stack[-1]
-                    if type(obj) is int and type(right) is int:
+                    if _type(obj) is _int and _type(right) is _int:
                         right = obj + right
-                        if not nbig < right < big:
+                        if (right > 1073741823 or right < -1073741823) and not nbig < right < big:
                             self._charge_int(right)
                     else:  # floats, strs, lists; bools are not numbers
                         right = binop(op, obj, right, self._charge)
@@ -118,7 +206,7 @@ class Machine(Recovery, Scheduler):
                 elif op == 15:  # LT
                     right = pop()
                     obj = stack[-1]
-                    if type(obj) is int and type(right) is int:
+                    if _type(obj) is _int and _type(right) is _int:
                         stack[-1] = obj < right
                     else:
                         stack[-1] = compare(op, obj, right)
@@ -135,21 +223,21 @@ class Machine(Recovery, Scheduler):
                     elif op == 10:  # MOD
                         right = pop()
                         obj = stack[-1]
-                        if type(obj) is int and type(right) is int:
+                        if _type(obj) is _int and _type(right) is _int:
                             stack[-1] = obj % right
                         else:
                             stack[-1] = binop(op, obj, right, self._charge)
                     elif op == 7:  # SUB
                         right = pop()
                         obj = stack[-1]
-                        if type(obj) is int and type(right) is int:
+                        if _type(obj) is _int and _type(right) is _int:
                             stack[-1] = obj - right
                         else:
                             stack[-1] = binop(op, obj, right, self._charge)
                     elif op == 8:  # MUL
                         right = pop()
                         obj = stack[-1]
-                        if type(obj) is int and type(right) is int:
+                        if _type(obj) is _int and _type(right) is _int:
                             right = obj * right
                             if not nbig < right < big:
                                 self._charge_int(right)
@@ -161,7 +249,7 @@ class Machine(Recovery, Scheduler):
                     elif op == 9:  # DIV
                         right = pop()
                         obj = stack[-1]
-                        if type(obj) is int and type(right) is int:
+                        if _type(obj) is _int and _type(right) is _int:
                             stack[-1] = obj / right
                         else:
                             stack[-1] = binop(op, obj, right, self._charge)
@@ -189,14 +277,14 @@ class Machine(Recovery, Scheduler):
                             locs.extend([None] * (callee.nlocals - nargs))
                         frame = Frame(callee, locs, len(stack))
                         frames.append(frame)
-                        code = frame.instrs
+                        code = frame.fast
                         pc = 0
                     elif op == 32:  # RETURN
                         right = pop()
                         del stack[frame.base:]
                         frames.pop()
                         frame = frames[-1]
-                        code = frame.instrs
+                        code = frame.fast
                         pc = frame.pc
                         locs = frame.locals
                         push(right)
@@ -210,11 +298,11 @@ class Machine(Recovery, Scheduler):
                     elif op == 13:  # EQ
                         right = pop()
                         obj = stack[-1]
-                        stack[-1] = obj == right if type(obj) is int and type(right) is int else equal(obj, right)
+                        stack[-1] = obj == right if _type(obj) is _int and _type(right) is _int else equal(obj, right)
                     elif op == 14:  # NE
                         right = pop()
                         obj = stack[-1]
-                        stack[-1] = obj != right if type(obj) is int and type(right) is int else not equal(obj, right)
+                        stack[-1] = obj != right if _type(obj) is _int and _type(right) is _int else not equal(obj, right)
                     elif op == 16 or op == 17 or op == 18:  # LE GT GE
                         right = pop()
                         stack[-1] = compare(op, stack[-1], right)
@@ -339,6 +427,13 @@ class Machine(Recovery, Scheduler):
             raise
         except Exception as e:
             frame.pc = pc
+            if op >= FIRST_FUSED and type(e) is StopIteration and not length_hint(it):
+                # the counter: the slice ended after the first instruction of a fused pair
+                if op >= LC_ADD:
+                    push(arg)
+                return limit, _SLICE_END
+            if op >= FIRST_FUSED:  # the half of the pair that raised
+                op, arg = frame.instrs[pc - 1]
             err = failure(op, arg, e, stack, right)
             err.span = frame.code.spans[pc - 1]
             raise err from e

@@ -15,6 +15,7 @@ from typing import Any
 from pl_lang.ast import Span
 from vm.backend import AbilityCall
 from vm.bytecode import Code
+from vm.quicken import quicken
 
 TRY, STEP, TIMEOUT = 0, 1, 2
 END_STATES = frozenset({"done", "failed", "cancelled"})
@@ -73,11 +74,12 @@ class Block:
 class Frame:
     """An activation: its code, pc, locals, the stack height at entry and open blocks."""
 
-    __slots__ = ("base", "blocks", "code", "instrs", "locals", "pc")
+    __slots__ = ("base", "blocks", "code", "fast", "instrs", "locals", "pc")
 
     def __init__(self, code: Code, locals_: list[Any], base: int, pc: int = 0) -> None:
         self.code = code
         self.instrs = code.instrs
+        self.fast = code.fast or quicken(code)  # what the interpreter runs (vm.quicken)
         self.locals = locals_
         self.base = base
         self.pc = pc
