@@ -19,7 +19,7 @@ from vm.backend import Backend
 from vm.bytecode import Executable, Op
 from vm.hooks import Hooks
 from vm.limits import Limits
-from vm.quicken import FIRST_FUSED, LC_ADD
+from vm.quicken import FIRST_FUSED, LC_ADD, LC_MOD
 from vm.recovery import Recovery
 from vm.scheduler import _FINISH, _PAUSE, _SLICE_END, _SUSPEND, SLICE, RunResult, Scheduler
 from vm.tasks import TRY, Block, Frame, Task, TaskState
@@ -157,6 +157,14 @@ class Machine(Recovery, Scheduler):
                         n = nxt(it)
                         pc += 1
                         push(locs[arg[1]])
+                    elif op == 68:  # SL_JUMP: STORE_LOCAL a; JUMP t
+                        locs[arg[0]] = pop()
+                        n = nxt(it)
+                        pc = arg[1]
+                    elif op == 69:  # SG_JUMP: STORE_GLOBAL a; JUMP t
+                        glob[arg[0]] = pop()
+                        n = nxt(it)
+                        pc = arg[1]
                     elif op == 67 or op == 65:  # LC_MOD, LC_SUB: LOAD_CONST c; MOD|SUB
                         n = nxt(it)
                         pc += 1
@@ -429,7 +437,7 @@ class Machine(Recovery, Scheduler):
             frame.pc = pc
             if op >= FIRST_FUSED and type(e) is StopIteration and not length_hint(it):
                 # the counter: the slice ended after the first instruction of a fused pair
-                if op >= LC_ADD:
+                if LC_ADD <= op <= LC_MOD:
                     push(arg)
                 return limit, _SLICE_END
             if op >= FIRST_FUSED:  # the half of the pair that raised

@@ -30,6 +30,8 @@ LC_ADD = 64      # LOAD_CONST c; ADD   (c an int)       arg: c
 LC_SUB = 65      # LOAD_CONST c; SUB   (c an int)       arg: c
 LC_MUL = 66      # LOAD_CONST c; MUL   (c an int)       arg: c
 LC_MOD = 67      # LOAD_CONST c; MOD   (c an int)       arg: c
+SL_JUMP = 68     # STORE_LOCAL a; JUMP t                arg: (a, t)
+SG_JUMP = 69     # STORE_GLOBAL a; JUMP t               arg: (a, t)
 FIRST_FUSED = LL_LL
 
 _CONST_BINOP = {Op.ADD: LC_ADD, Op.SUB: LC_SUB, Op.MUL: LC_MUL, Op.MOD: LC_MOD}
@@ -41,6 +43,8 @@ def _fuse(a: tuple[int, Any], b: tuple[int, Any], c: tuple[int, Any] | None) -> 
     (op, arg), (op2, arg2) = a, b
     if op == Op.LOAD_CONST and op2 in _CONST_BINOP and type(arg) is int:
         return _CONST_BINOP[op2], arg
+    if op2 == Op.JUMP and op in (Op.STORE_LOCAL, Op.STORE_GLOBAL):  # the end of a loop body
+        return (SL_JUMP if op == Op.STORE_LOCAL else SG_JUMP), (arg, arg2)
     if op in _COMPARE and op2 == Op.JUMP_IF_FALSE:
         return CMP_JUMP, (op, arg2)
     if op2 == Op.LOAD_LOCAL and op in (Op.LOAD_LOCAL, Op.STORE_LOCAL):
