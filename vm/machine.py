@@ -100,46 +100,52 @@ class Machine(Recovery, Scheduler):
                 pc += 1
                 if op >= 60:  # pair superinstructions (vm.quicken): the first's work, then the
                     # second's count (StopIteration at the slice's end), pc to the second, its work
-                    if op == 61:  # LL_LC: LOAD_LOCAL a; LOAD_CONST c
-                        push(locs[arg[0]])
-                        n = nxt(it)
-                        pc += 1
-                        push(arg[1])
-                    elif op == 63:  # CMP_JUMP: LT|LE|GT|GE|EQ|NE; JUMP_IF_FALSE t
-                        right = pop()
-                        obj = stack[-1]
-                        cmp = arg[0]
-                        if _type(obj) is _int and _type(right) is _int:
-                            if cmp == 15:
-                                cond = obj < right
-                            elif cmp == 16:
-                                cond = obj <= right
-                            elif cmp == 17:
-                                cond = obj > right
-                            elif cmp == 18:
-                                cond = obj >= right
+                    if op < 64:  # the pairs of loads, stores and compare-and-branch
+                        if op == 61:  # LL_LC: LOAD_LOCAL a; LOAD_CONST c
+                            push(locs[arg[0]])
+                            n = nxt(it)
+                            pc += 1
+                            push(arg[1])
+                        elif op == 63:  # CMP_JUMP: LT|LE|GT|GE|EQ|NE; JUMP_IF_FALSE t
+                            right = pop()
+                            obj = stack[-1]
+                            cmp = arg[0]
+                            if _type(obj) is _int and _type(right) is _int:
+                                if cmp == 15:
+                                    cond = obj < right
+                                elif cmp == 16:
+                                    cond = obj <= right
+                                elif cmp == 17:
+                                    cond = obj > right
+                                elif cmp == 18:
+                                    cond = obj >= right
+                                else:
+                                    cond = obj == right if cmp == 13 else obj != right
+                            elif cmp == 13:
+                                cond = equal(obj, right)
+                            elif cmp == 14:
+                                cond = not equal(obj, right)
                             else:
-                                cond = obj == right if cmp == 13 else obj != right
-                        elif cmp == 13:
-                            cond = equal(obj, right)
-                        elif cmp == 14:
-                            cond = not equal(obj, right)
-                        else:
-                            cond = compare(cmp, obj, right)
-                        stack[-1] = cond
-                        n = nxt(it)
-                        pc += 1
-                        del stack[-1]
-                        if cond is not True:
-                            if cond is False:
-                                pc = arg[1]
-                            else:
-                                raise PLRuntimeError(f"condition must be bool, not {type_name(cond)}")
-                    elif op == 60:  # LL_LL: LOAD_LOCAL a; LOAD_LOCAL b
-                        push(locs[arg[0]])
-                        n = nxt(it)
-                        pc += 1
-                        push(locs[arg[1]])
+                                cond = compare(cmp, obj, right)
+                            stack[-1] = cond
+                            n = nxt(it)
+                            pc += 1
+                            del stack[-1]
+                            if cond is not True:
+                                if cond is False:
+                                    pc = arg[1]
+                                else:
+                                    raise PLRuntimeError(f"condition must be bool, not {type_name(cond)}")
+                        elif op == 60:  # LL_LL: LOAD_LOCAL a; LOAD_LOCAL b
+                            push(locs[arg[0]])
+                            n = nxt(it)
+                            pc += 1
+                            push(locs[arg[1]])
+                        else:  # 62 SL_LL: STORE_LOCAL a; LOAD_LOCAL b
+                            locs[arg[0]] = pop()
+                            n = nxt(it)
+                            pc += 1
+                            push(locs[arg[1]])
                     elif op == 64:  # LC_ADD: LOAD_CONST c; ADD  (the push of c is skipped)
                         n = nxt(it)
                         pc += 1
@@ -152,17 +158,8 @@ class Machine(Recovery, Scheduler):
                         else:
                             right = binop(6, obj, right, self._charge)
                         stack[-1] = right
-                    elif op == 62:  # SL_LL: STORE_LOCAL a; LOAD_LOCAL b
-                        locs[arg[0]] = pop()
-                        n = nxt(it)
-                        pc += 1
-                        push(locs[arg[1]])
                     elif op == 68:  # SL_JUMP: STORE_LOCAL a; JUMP t
                         locs[arg[0]] = pop()
-                        n = nxt(it)
-                        pc = arg[1]
-                    elif op == 69:  # SG_JUMP: STORE_GLOBAL a; JUMP t
-                        glob[arg[0]] = pop()
                         n = nxt(it)
                         pc = arg[1]
                     elif op == 67 or op == 65:  # LC_MOD, LC_SUB: LOAD_CONST c; MOD|SUB
@@ -186,6 +183,10 @@ class Machine(Recovery, Scheduler):
                         else:
                             right = binop(8, obj, right, self._charge)
                         stack[-1] = right
+                    elif op == 69:  # SG_JUMP: STORE_GLOBAL a; JUMP t
+                        glob[arg[0]] = pop()
+                        n = nxt(it)
+                        pc = arg[1]
                     else:
                         raise PLRuntimeError(f"bad opcode {op}")
                 elif op == 1:  # LOAD_LOCAL
