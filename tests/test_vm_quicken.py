@@ -12,7 +12,7 @@ from vm.backend import NullBackend
 from vm.bytecode import Executable
 from vm.hooks import Stepper
 from vm.machine import Machine
-from vm.quicken import CMP_JUMP, FIRST_FUSED, LC_ADD, LL_LC, SL_JUMP, SL_LL, quicken
+from vm.quicken import CMP_JUMP, FIRST_FUSED, LC_ADD, LL_LC, LLC_CMP_JUMP, SL_JUMP, SL_LL, quicken
 from vm.run import compile_source
 
 LOOP = 'program "p" {\n    var i = 0\n    while i < 3 {\n        i = i + 1\n    }\n    print(i)\n}\n'
@@ -28,6 +28,7 @@ PROGRAMS = {
         s = s + i % 4 * 3 - 1
         f = f * 2 + 1
         if i != 2 and i >= 1 and s > 0 or i == 5 { t = t + "y" }
+        if f > 20 { t = t + "f" }
         i += 1
     }
     print(s, f, t)
@@ -63,7 +64,7 @@ def _run(src: str, fused: bool, **kw: object) -> tuple[str, int, str, str]:
 def test_the_loop_fuses_and_counts_each_instruction() -> None:
     exe = compile_source(LOOP, "q.pl")
     fast = quicken(exe.main)
-    assert [op for op, _ in fast if op >= FIRST_FUSED] == [SL_LL, LL_LC, CMP_JUMP, LC_ADD, SL_JUMP]
+    assert [op for op, _ in fast if op >= FIRST_FUSED] == [SL_LL, LLC_CMP_JUMP, CMP_JUMP, LC_ADD, SL_JUMP]
     assert exe.main.fast is fast and len(fast) == len(exe.main.instrs)
     # by hand: var i (2), 3 x (i < 3, jump: 4; i = i + 1: 4; back: 1), the last test (4), print (3), halt
     assert _run(LOOP, True) == ("completed", 2 + 3 * 9 + 4 + 3 + 1, "", "3\n")
@@ -103,5 +104,6 @@ def test_single_stepping_pauses_on_the_same_lines(name: str) -> None:
 
 def test_loads_pair_with_a_following_constant_operator() -> None:
     exe = compile_source('program "x" {\n    var i = 2\n    print(i + 1, i < 5)\n}\n', "q.pl")
+    assert LLC_CMP_JUMP not in [op for op, _ in quicken(exe.main)]  # no branch follows `i < 5`
     ops = [op for op, _ in quicken(exe.main)]
     assert LC_ADD in ops and LL_LC in ops  # `i + 1`: the constant pairs with `+`; `i < 5`: with its load

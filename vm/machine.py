@@ -19,7 +19,7 @@ from vm.backend import Backend
 from vm.bytecode import Executable, Op
 from vm.hooks import Hooks
 from vm.limits import Limits
-from vm.quicken import FIRST_FUSED, LC_ADD, LC_MOD
+from vm.quicken import FIRST_FUSED, LC_ADD, LC_MOD, LLC_CMP_JUMP
 from vm.recovery import Recovery
 from vm.scheduler import _FINISH, _PAUSE, _SLICE_END, _SUSPEND, SLICE, RunResult, Scheduler
 from vm.tasks import TRY, Block, Frame, Task, TaskState
@@ -87,6 +87,8 @@ class Machine(Recovery, Scheduler):
         glob = self.globals
         procs = self.exe.procs
         right: Any = None
+        obj: Any = None
+        cond: Any = None
         big, nbig = _BIG, -_BIG
         _type, _int = type, int  # locals: cheaper than builtins lookups on the hot path
         max_depth, depth_offset = self.max_depth, task.depth_offset
@@ -146,6 +148,41 @@ class Machine(Recovery, Scheduler):
                             n = nxt(it)
                             pc += 1
                             push(locs[arg[1]])
+                    elif op == 70:  # LLC_CMP_JUMP: LOAD_LOCAL a; LOAD_CONST c; compare; JUMP_IF_FALSE t
+                        obj = locs[arg[0]]
+                        n = nxt(it)
+                        pc += 1
+                        n = nxt(it)
+                        pc += 1
+                        right = arg[1]
+                        cmp = arg[2]
+                        if _type(obj) is _int:
+                            if cmp == 15:
+                                cond = obj < right
+                            elif cmp == 16:
+                                cond = obj <= right
+                            elif cmp == 17:
+                                cond = obj > right
+                            elif cmp == 18:
+                                cond = obj >= right
+                            else:
+                                cond = obj == right if cmp == 13 else obj != right
+                        else:
+                            push(obj)  # the left operand on the stack while it compares, as unfused
+                            if cmp == 13:
+                                cond = equal(obj, right)
+                            elif cmp == 14:
+                                cond = not equal(obj, right)
+                            else:
+                                cond = compare(cmp, obj, right)
+                            del stack[-1]
+                        n = nxt(it)
+                        pc += 1
+                        if cond is not True:
+                            if cond is False:
+                                pc = arg[3]
+                            else:
+                                raise PLRuntimeError(f"condition must be bool, not {type_name(cond)}")
                     elif op == 64:  # LC_ADD: LOAD_CONST c; ADD  (the push of c is skipped)
                         n = nxt(it)
                         pc += 1
@@ -440,6 +477,14 @@ class Machine(Recovery, Scheduler):
                 # the counter: the slice ended after the first instruction of a fused pair
                 if LC_ADD <= op <= LC_MOD:
                     push(arg)
+                elif op == LLC_CMP_JUMP:  # what the instructions counted so far left on the stack
+                    last = frame.instrs[pc - 1][0]
+                    if last == 1 or last == 0:  # LOAD_LOCAL, LOAD_CONST
+                        push(obj)
+                        if last == 0:
+                            push(arg[1])
+                    else:  # the comparison
+                        push(cond)
                 return limit, _SLICE_END
             if op >= FIRST_FUSED:  # the half of the pair that raised
                 op, arg = frame.instrs[pc - 1]

@@ -1,15 +1,17 @@
-"""Pair superinstructions: the interpreter's private, fused copy of a code object.
+"""Superinstructions: the interpreter's private, fused copy of a code object.
 
 `quicken(code)` returns a list as long as `code.instrs` in which some positions hold a
 *fused* instruction that does the work of the instruction there and the next one (CPython's
-`LOAD_FAST__LOAD_CONST` idea). Every other position, and the second instruction of each
+`LOAD_FAST__LOAD_CONST` idea), or, for `local <compare> int constant` and its branch, the
+next three. Every other position, and the second instruction of each
 pair, keeps its original instruction, so a jump, a resume or a paused debugger may land
 on any pc. The compiled bytecode (`Code.instrs`, the disassembly, `BYTECODE_VERSION`,
 journals) does not change; only `Machine._exec` reads the fused copy.
 
-A fused instruction still counts as two instructions: it takes the second count from the
-slice's counter and, when the slice has no count left (the last instruction of a slice,
-e.g. one instruction per slice under line hooks), does only the first instruction's work.
+A fused instruction still counts as the instructions it fuses: it takes each further
+count from the slice's counter and, when the slice has no count left (the last instruction
+of a slice, e.g. one instruction per slice under line hooks), has done only the work of
+the instructions counted (`Machine._exec` completes what a StopIteration cut short).
 So the instruction budget, slice boundaries (the interleaving of `parallel` branches),
 error positions (pc is advanced to the second instruction before its work starts) and
 error messages are those of the unfused instructions.
@@ -32,15 +34,20 @@ LC_MUL = 66      # LOAD_CONST c; MUL   (c an int)       arg: c
 LC_MOD = 67      # LOAD_CONST c; MOD   (c an int)       arg: c
 SL_JUMP = 68     # STORE_LOCAL a; JUMP t                arg: (a, t)
 SG_JUMP = 69     # STORE_GLOBAL a; JUMP t               arg: (a, t)
+LLC_CMP_JUMP = 70  # LOAD_LOCAL a; LOAD_CONST c; compare; JUMP_IF_FALSE t  (c an int)  arg: (a, c, compare, t)
 FIRST_FUSED = LL_LL
 
 _CONST_BINOP = {Op.ADD: LC_ADD, Op.SUB: LC_SUB, Op.MUL: LC_MUL, Op.MOD: LC_MOD}
 _COMPARE = frozenset({Op.LT, Op.LE, Op.GT, Op.GE, Op.EQ, Op.NE})
 
 
-def _fuse(a: tuple[int, Any], b: tuple[int, Any], c: tuple[int, Any] | None) -> tuple[int, Any] | None:
-    """The fused form of instruction `a` followed by `b` (`c` follows `b`), or None."""
-    (op, arg), (op2, arg2) = a, b
+def _fuse(instrs: list[tuple[int, Any]], pc: int) -> tuple[int, Any] | None:
+    """The fused form of the instructions from `pc` on (pc + 1 exists), or None."""
+    (op, arg), (op2, arg2) = instrs[pc], instrs[pc + 1]
+    c = instrs[pc + 2] if pc + 2 < len(instrs) else None
+    if op == Op.LOAD_LOCAL and op2 == Op.LOAD_CONST and type(arg2) is int and c is not None \
+            and c[0] in _COMPARE and pc + 3 < len(instrs) and instrs[pc + 3][0] == Op.JUMP_IF_FALSE:
+        return LLC_CMP_JUMP, (arg, arg2, c[0], instrs[pc + 3][1])  # `while i < 10`, `if n == 0`
     if op == Op.LOAD_CONST and op2 in _CONST_BINOP and type(arg) is int:
         return _CONST_BINOP[op2], arg
     if op2 == Op.JUMP and op in (Op.STORE_LOCAL, Op.STORE_GLOBAL):  # the end of a loop body
@@ -64,7 +71,7 @@ def quicken(code: Code) -> list[tuple[int, Any]]:
         return code.fast
     fast = list(instrs)
     for pc in range(len(instrs) - 1):
-        fused = _fuse(instrs[pc], instrs[pc + 1], instrs[pc + 2] if pc + 2 < len(instrs) else None)
+        fused = _fuse(instrs, pc)
         if fused is not None:
             fast[pc] = fused
     code.fast = fast
