@@ -41,6 +41,8 @@ PROGRAMS = {
                 '        k = k + i % 0\n    }\n}\n',
     "strs": 'program "c" {\n    var a = "b"\n    var n = 0\n    while a < "bbbb" {\n        a = a + "b"\n'
             '        n = n + 1\n    }\n    print(a, n)\n}\n',
+    "unset_cmp": "proc g() -> int {\n    if b < 3 { return 0 }\n    return a + b\n}\nprint(g())\nvar a = 1\nvar b = 2\n",
+    "unset_second": "var a = 1\nproc g() -> int {\n    return a + b\n}\nprint(g())\nvar b = 2\n",
     "parallel": "var a = 0\nvar b = 0\nparallel {\n    branch { var i = 0\n while i < 40000 { i = i + 1 }\n"
                 " print(\"one\", i) }\n    branch { var j = 0\n while j < 30000 { j += 1 }\n print(\"two\", j) }\n}\n",
 }
@@ -76,9 +78,11 @@ def test_fused_runs_as_the_plain_instructions(name: str) -> None:
     assert _run(PROGRAMS[name], True) == plain
     if name == "mod_zero":
         assert plain[0] == "failed" and plain[2] == "6:17 modulo by zero"
+    if name.startswith("unset"):
+        assert plain[2] == ("2:8 'b'" if name == "unset_cmp" else "3:16 'b'") + " is used before its definition"
 
 
-@pytest.mark.parametrize("name", ["loop", "arith", "proc", "strs"])
+@pytest.mark.parametrize("name", ["loop", "arith", "globals", "proc", "strs"])
 def test_every_budget_ends_at_the_same_instruction(name: str) -> None:
     total = _run(PROGRAMS[name], False)[1]
     statuses = []
@@ -89,7 +93,7 @@ def test_every_budget_ends_at_the_same_instruction(name: str) -> None:
     assert statuses[0] == "failed" and statuses[-1] == "completed"
 
 
-@pytest.mark.parametrize("name", ["arith", "proc"])
+@pytest.mark.parametrize("name", ["arith", "globals", "proc"])
 def test_single_stepping_pauses_on_the_same_lines(name: str) -> None:
     logs = []
     for fused in (False, True):
@@ -107,3 +111,14 @@ def test_loads_pair_with_a_following_constant_operator() -> None:
     assert LLC_CMP_JUMP not in [op for op, _ in quicken(exe.main)]  # no branch follows `i < 5`
     ops = [op for op, _ in quicken(exe.main)]
     assert LC_ADD in ops and LL_LC in ops  # `i + 1`: the constant pairs with `+`; `i < 5`: with its load
+
+
+def test_the_budget_programs_exercise_every_fused_opcode() -> None:
+    import vm.quicken as q
+
+    fused = {v for k, v in vars(q).items() if k.isupper() and type(v) is int and v >= FIRST_FUSED}
+    used = set()
+    for name in ["loop", "arith", "globals", "proc", "strs"]:
+        exe = compile_source(PROGRAMS[name], "q.pl")
+        used |= {op for code in [exe.main, *exe.procs] for op, _ in quicken(code) if op >= FIRST_FUSED}
+    assert used == fused and len(fused) == 13

@@ -19,7 +19,7 @@ from vm.backend import Backend
 from vm.bytecode import Executable, Op
 from vm.hooks import Hooks
 from vm.limits import Limits
-from vm.quicken import FIRST_FUSED, LC_ADD, LC_MOD, LLC_CMP_JUMP
+from vm.quicken import FIRST_FUSED, LC_ADD, LC_MOD, LGC_CMP_JUMP, LLC_CMP_JUMP
 from vm.recovery import Recovery
 from vm.scheduler import _FINISH, _PAUSE, _SLICE_END, _SUSPEND, SLICE, RunResult, Scheduler
 from vm.tasks import TRY, Block, Frame, Task, TaskState
@@ -148,8 +148,13 @@ class Machine(Recovery, Scheduler):
                             n = nxt(it)
                             pc += 1
                             push(locs[arg[1]])
-                    elif op == 70:  # LLC_CMP_JUMP: LOAD_LOCAL a; LOAD_CONST c; compare; JUMP_IF_FALSE t
-                        obj = locs[arg[0]]
+                    elif op == 70 or op == 71:  # L[LG]C_CMP_JUMP: LOAD_LOCAL|GLOBAL a; LOAD_CONST c; compare; JUMP_IF_FALSE t
+                        if op == 70:
+                            obj = locs[arg[0]]
+                        else:
+                            obj = glob[arg[0]]
+                            if obj is _UNSET:
+                                raise PLRuntimeError(f"'{arg[4]}' is used before its definition")
                         n = nxt(it)
                         pc += 1
                         n = nxt(it)
@@ -220,6 +225,17 @@ class Machine(Recovery, Scheduler):
                         else:
                             right = binop(8, obj, right, self._charge)
                         stack[-1] = right
+                    elif op == 72:  # LG_LG: LOAD_GLOBAL a; LOAD_GLOBAL b
+                        right = glob[arg[0][0]]
+                        if right is _UNSET:
+                            raise PLRuntimeError(f"'{arg[0][1]}' is used before its definition")
+                        push(right)
+                        n = nxt(it)
+                        pc += 1
+                        right = glob[arg[1][0]]
+                        if right is _UNSET:
+                            raise PLRuntimeError(f"'{arg[1][1]}' is used before its definition")
+                        push(right)
                     elif op == 69:  # SG_JUMP: STORE_GLOBAL a; JUMP t
                         glob[arg[0]] = pop()
                         n = nxt(it)
@@ -477,9 +493,9 @@ class Machine(Recovery, Scheduler):
                 # the counter: the slice ended after the first instruction of a fused pair
                 if LC_ADD <= op <= LC_MOD:
                     push(arg)
-                elif op == LLC_CMP_JUMP:  # what the instructions counted so far left on the stack
+                elif op == LLC_CMP_JUMP or op == LGC_CMP_JUMP:  # what the instructions counted left
                     last = frame.instrs[pc - 1][0]
-                    if last == 1 or last == 0:  # LOAD_LOCAL, LOAD_CONST
+                    if last == 1 or last == 3 or last == 0:  # LOAD_LOCAL|GLOBAL, LOAD_CONST
                         push(obj)
                         if last == 0:
                             push(arg[1])

@@ -35,6 +35,8 @@ LC_MOD = 67      # LOAD_CONST c; MOD   (c an int)       arg: c
 SL_JUMP = 68     # STORE_LOCAL a; JUMP t                arg: (a, t)
 SG_JUMP = 69     # STORE_GLOBAL a; JUMP t               arg: (a, t)
 LLC_CMP_JUMP = 70  # LOAD_LOCAL a; LOAD_CONST c; compare; JUMP_IF_FALSE t  (c an int)  arg: (a, c, compare, t)
+LGC_CMP_JUMP = 71  # the same with LOAD_GLOBAL (a, name)   arg: (a, c, compare, t, name)
+LG_LG = 72       # LOAD_GLOBAL (a, name); LOAD_GLOBAL (b, name2)   arg: ((a, name), (b, name2))
 FIRST_FUSED = LL_LL
 
 _CONST_BINOP = {Op.ADD: LC_ADD, Op.SUB: LC_SUB, Op.MUL: LC_MUL, Op.MOD: LC_MOD}
@@ -45,9 +47,12 @@ def _fuse(instrs: list[tuple[int, Any]], pc: int) -> tuple[int, Any] | None:
     """The fused form of the instructions from `pc` on (pc + 1 exists), or None."""
     (op, arg), (op2, arg2) = instrs[pc], instrs[pc + 1]
     c = instrs[pc + 2] if pc + 2 < len(instrs) else None
-    if op == Op.LOAD_LOCAL and op2 == Op.LOAD_CONST and type(arg2) is int and c is not None \
+    if op in (Op.LOAD_LOCAL, Op.LOAD_GLOBAL) and op2 == Op.LOAD_CONST and type(arg2) is int and c is not None \
             and c[0] in _COMPARE and pc + 3 < len(instrs) and instrs[pc + 3][0] == Op.JUMP_IF_FALSE:
-        return LLC_CMP_JUMP, (arg, arg2, c[0], instrs[pc + 3][1])  # `while i < 10`, `if n == 0`
+        t = instrs[pc + 3][1]  # `while i < 10`, `if n == 0`
+        return (LLC_CMP_JUMP, (arg, arg2, c[0], t)) if op == Op.LOAD_LOCAL else (LGC_CMP_JUMP, (arg[0], arg2, c[0], t, arg[1]))
+    if op == Op.LOAD_GLOBAL and op2 == Op.LOAD_GLOBAL:
+        return LG_LG, (arg, arg2)
     if op == Op.LOAD_CONST and op2 in _CONST_BINOP and type(arg) is int:
         return _CONST_BINOP[op2], arg
     if op2 == Op.JUMP and op in (Op.STORE_LOCAL, Op.STORE_GLOBAL):  # the end of a loop body
