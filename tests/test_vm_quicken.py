@@ -43,6 +43,9 @@ PROGRAMS = {
             '        n = n + 1\n    }\n    print(a, n)\n}\n',
     "unset_cmp": "proc g() -> int {\n    if b < 3 { return 0 }\n    return a + b\n}\nprint(g())\nvar a = 1\nvar b = 2\n",
     "unset_second": "var a = 1\nproc g() -> int {\n    return a + b\n}\nprint(g())\nvar b = 2\n",
+    "bad_argument": 'proc id(x) {\n    return x\n}\nproc f(a: int, b: str) -> int {\n    return a\n}\n'
+                    'print(f(1, "x"))\nprint(f(2, id(3)))\n',
+    "bad_result": 'proc id(x) {\n    return x\n}\nproc g(a: int) -> int {\n    return id("x")\n}\nprint(g(1))\n',
     "parallel": "var a = 0\nvar b = 0\nparallel {\n    branch { var i = 0\n while i < 40000 { i = i + 1 }\n"
                 " print(\"one\", i) }\n    branch { var j = 0\n while j < 30000 { j += 1 }\n print(\"two\", j) }\n}\n",
 }
@@ -78,6 +81,9 @@ def test_fused_runs_as_the_plain_instructions(name: str) -> None:
     assert _run(PROGRAMS[name], True) == plain
     if name == "mod_zero":
         assert plain[0] == "failed" and plain[2] == "6:17 modulo by zero"
+    if name.startswith("bad_"):  # the run-time type checks, renumbered in the fused copy
+        assert plain[2] == ("8:7 argument 'b' of f must be str, not int" if name == "bad_argument"
+                            else "5:5 the result of g must be int, not str")
     if name.startswith("unset"):
         assert plain[2] == ("2:8 'b'" if name == "unset_cmp" else "3:16 'b'") + " is used before its definition"
 
@@ -121,4 +127,4 @@ def test_the_budget_programs_exercise_every_fused_opcode() -> None:
     for name in ["loop", "arith", "globals", "proc", "strs"]:
         exe = compile_source(PROGRAMS[name], "q.pl")
         used |= {op for code in [exe.main, *exe.procs] for op, _ in quicken(code) if op >= FIRST_FUSED}
-    assert used == fused and len(fused) == 13
+    assert used == fused and len(fused) == 15

@@ -188,6 +188,12 @@ class Machine(Recovery, Scheduler):
                                 pc = arg[3]
                             else:
                                 raise PLRuntimeError(f"condition must be bool, not {type_name(cond)}")
+                    elif op == 73:  # CHECK_TYPE (renumbered)
+                        if _type(locs[arg[0]]) not in arg[3] and not is_instance(locs[arg[0]], arg[1]):
+                            raise _argument_error(frames, arg)
+                    elif op == 74:  # CHECK_VALUE (renumbered)
+                        if _type(stack[-1]) not in arg[2] and not is_instance(stack[-1], arg[0]):
+                            raise PLRuntimeError(f"{arg[1]} must be {arg[0]}, not {type_name(stack[-1])}")
                     elif op == 64:  # LC_ADD: LOAD_CONST c; ADD  (the push of c is skipped)
                         n = nxt(it)
                         pc += 1
@@ -318,12 +324,7 @@ class Machine(Recovery, Scheduler):
                 elif op < 34:
                     if op == 33:  # CHECK_TYPE
                         if type(locs[arg[0]]) not in arg[3] and not is_instance(locs[arg[0]], arg[1]):
-                            err = PLRuntimeError(f"argument '{arg[2]}' of {frame.code.name} must be {arg[1]}, "
-                                                 f"not {type_name(locs[arg[0]])}")
-                            if len(frames) > 1:  # report at the call
-                                caller = frames[-2]
-                                err.span = caller.code.spans[caller.pc - 1]
-                            raise err
+                            raise _argument_error(frames, arg)
                     elif op == 29:  # CALL
                         callee = procs[arg[0]]
                         if len(frames) + depth_offset >= max_depth:
@@ -509,6 +510,18 @@ class Machine(Recovery, Scheduler):
             raise err from e
         frame.pc = pc
         return n + 1, _SLICE_END
+
+
+def _argument_error(frames: list[Frame], arg: Any) -> PLRuntimeError:
+    """CHECK_TYPE's error: argument `arg[2]` of the innermost frame's proc is not a `arg[1]`;
+    reported at the call."""
+    frame = frames[-1]
+    err = PLRuntimeError(f"argument '{arg[2]}' of {frame.code.name} must be {arg[1]}, "
+                         f"not {type_name(frame.locals[arg[0]])}")
+    if len(frames) > 1:
+        caller = frames[-2]
+        err.span = caller.code.spans[caller.pc - 1]
+    return err
 
 
 def op_name(op: int) -> str:

@@ -37,6 +37,9 @@ SG_JUMP = 69     # STORE_GLOBAL a; JUMP t               arg: (a, t)
 LLC_CMP_JUMP = 70  # LOAD_LOCAL a; LOAD_CONST c; compare; JUMP_IF_FALSE t  (c an int)  arg: (a, c, compare, t)
 LGC_CMP_JUMP = 71  # the same with LOAD_GLOBAL (a, name)   arg: (a, c, compare, t, name)
 LG_LG = 72       # LOAD_GLOBAL (a, name); LOAD_GLOBAL (b, name2)   arg: ((a, name), (b, name2))
+CHECK_TYPE_ = 73   # CHECK_TYPE, renumbered into the fused group (reached in fewer tests), not fused
+CHECK_VALUE_ = 74  # CHECK_VALUE, likewise
+_RENUMBERED = {Op.CHECK_TYPE: CHECK_TYPE_, Op.CHECK_VALUE: CHECK_VALUE_}
 FIRST_FUSED = LL_LL
 
 _CONST_BINOP = {Op.ADD: LC_ADD, Op.SUB: LC_SUB, Op.MUL: LC_MUL, Op.MOD: LC_MOD}
@@ -79,5 +82,8 @@ def quicken(code: Code) -> list[tuple[int, Any]]:
         fused = _fuse(instrs, pc)
         if fused is not None:
             fast[pc] = fused
+    for pc, (op, arg) in enumerate(fast):
+        if op in _RENUMBERED:
+            fast[pc] = (_RENUMBERED[op], arg)
     code.fast = fast
     return fast
