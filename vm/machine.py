@@ -148,6 +148,48 @@ class Machine(Recovery, Scheduler):
                             n = nxt(it)
                             pc += 1
                             push(locs[arg[1]])
+                    elif op < 70:  # constant operands, the stores ending a loop body
+                        if op == 64:  # LC_ADD: LOAD_CONST c; ADD  (the push of c is skipped)
+                            n = nxt(it)
+                            pc += 1
+                            obj = stack[-1]
+                            right = arg
+                            if _type(obj) is _int:
+                                right = obj + right
+                                if (right > 1073741823 or right < -1073741823) and not nbig < right < big:
+                                    self._charge_int(right)
+                            else:
+                                right = binop(6, obj, right, self._charge)
+                            stack[-1] = right
+                        elif op == 68:  # SL_JUMP: STORE_LOCAL a; JUMP t
+                            locs[arg[0]] = pop()
+                            n = nxt(it)
+                            pc = arg[1]
+                        elif op == 67 or op == 65:  # LC_MOD, LC_SUB: LOAD_CONST c; MOD|SUB
+                            n = nxt(it)
+                            pc += 1
+                            obj = stack[-1]
+                            right = arg
+                            if _type(obj) is _int:
+                                stack[-1] = obj % right if op == 67 else obj - right
+                            else:
+                                stack[-1] = binop(10 if op == 67 else 7, obj, right, self._charge)
+                        elif op == 66:  # LC_MUL: LOAD_CONST c; MUL
+                            n = nxt(it)
+                            pc += 1
+                            obj = stack[-1]
+                            right = arg
+                            if _type(obj) is _int:
+                                right = obj * right
+                                if not nbig < right < big:
+                                    self._charge_int(right)
+                            else:
+                                right = binop(8, obj, right, self._charge)
+                            stack[-1] = right
+                        else:  # SG_JUMP: STORE_GLOBAL a; JUMP t
+                            glob[arg[0]] = pop()
+                            n = nxt(it)
+                            pc = arg[1]
                     elif op == 70 or op == 71:  # L[LG]C_CMP_JUMP: LOAD_LOCAL|GLOBAL a; LOAD_CONST c; compare; JUMP_IF_FALSE t
                         if op == 70:
                             obj = locs[arg[0]]
@@ -194,43 +236,6 @@ class Machine(Recovery, Scheduler):
                     elif op == 74:  # CHECK_VALUE (renumbered)
                         if _type(stack[-1]) not in arg[2] and not is_instance(stack[-1], arg[0]):
                             raise PLRuntimeError(f"{arg[1]} must be {arg[0]}, not {type_name(stack[-1])}")
-                    elif op == 64:  # LC_ADD: LOAD_CONST c; ADD  (the push of c is skipped)
-                        n = nxt(it)
-                        pc += 1
-                        obj = stack[-1]
-                        right = arg
-                        if _type(obj) is _int:
-                            right = obj + right
-                            if (right > 1073741823 or right < -1073741823) and not nbig < right < big:
-                                self._charge_int(right)
-                        else:
-                            right = binop(6, obj, right, self._charge)
-                        stack[-1] = right
-                    elif op == 68:  # SL_JUMP: STORE_LOCAL a; JUMP t
-                        locs[arg[0]] = pop()
-                        n = nxt(it)
-                        pc = arg[1]
-                    elif op == 67 or op == 65:  # LC_MOD, LC_SUB: LOAD_CONST c; MOD|SUB
-                        n = nxt(it)
-                        pc += 1
-                        obj = stack[-1]
-                        right = arg
-                        if _type(obj) is _int:
-                            stack[-1] = obj % right if op == 67 else obj - right
-                        else:
-                            stack[-1] = binop(10 if op == 67 else 7, obj, right, self._charge)
-                    elif op == 66:  # LC_MUL: LOAD_CONST c; MUL
-                        n = nxt(it)
-                        pc += 1
-                        obj = stack[-1]
-                        right = arg
-                        if _type(obj) is _int:
-                            right = obj * right
-                            if not nbig < right < big:
-                                self._charge_int(right)
-                        else:
-                            right = binop(8, obj, right, self._charge)
-                        stack[-1] = right
                     elif op == 72:  # LG_LG: LOAD_GLOBAL a; LOAD_GLOBAL b
                         right = glob[arg[0][0]]
                         if right is _UNSET:
@@ -242,10 +247,6 @@ class Machine(Recovery, Scheduler):
                         if right is _UNSET:
                             raise PLRuntimeError(f"'{arg[1][1]}' is used before its definition")
                         push(right)
-                    elif op == 69:  # SG_JUMP: STORE_GLOBAL a; JUMP t
-                        glob[arg[0]] = pop()
-                        n = nxt(it)
-                        pc = arg[1]
                     else:
                         raise PLRuntimeError(f"bad opcode {op}")
                 elif op == 1:  # LOAD_LOCAL
