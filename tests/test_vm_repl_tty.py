@@ -5,6 +5,7 @@ command, every breakpoint kind, post-mortem, retry/skip, Ctrl-C."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -268,8 +269,11 @@ def test_ctrl_c_pauses_and_a_second_asks_before_quitting(tmp_path: Path) -> None
     out = s.child.before.replace("\r", "").splitlines()
     assert any(line.endswith("paused: interrupted (Ctrl-C)") for line in out)
     n = int(s.cmd("print n")[0])
-    assert n > 0 and s.cmd("where")[:2] == ["* main [ready] in step 'spin'", "*#0  <program> (main) at "
-                                                                             f"{tmp_path / 'spin.pl'}:5:13"]
+    where = s.cmd("where")
+    # paused at the next instruction boundary: inside the loop, at its condition (line 4) or
+    # its body (line 5), wherever the Ctrl-C landed
+    assert n > 0 and where[0] == "* main [ready] in step 'spin'", where
+    assert re.fullmatch(rf"\*#0  <program> \(main\) at {re.escape(str(tmp_path / 'spin.pl'))}:[45]:\d+", where[1]), where
     s.child.send("continue\r")
     s.child.expect_exact("continue")
     s.child.sendintr()
