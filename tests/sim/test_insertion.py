@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import math
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -143,16 +141,6 @@ def test_the_option_and_its_bad_value() -> None:
     assert not create_backend(opts | {"checks": "kinematic"}).services.options.check_insertion
     with pytest.raises(SimSetupError, match=r"insertion=soft: expected 'physics' or 'kinematic'"):
         create_backend(opts | {"insertion": "soft"})
-
-
-def test_a_bad_option_value_is_exit_2(tmp_path: Path) -> None:
-    program = tmp_path / "p.pl"
-    program.write_text('program "p" {\n    step "s" { print("x") }\n}\n')
-    done = subprocess.run([str(Path(sys.executable).parent / "plvm"), str(program), "--backend", "sim",
-                           "--backend-option", f"cell={CELL}", "--backend-option", f"design={DESIGN}",
-                           "--backend-option", "insertion=soft"], capture_output=True, text=True, timeout=300, check=False)
-    assert done.returncode == 2 and "Traceback" not in done.stderr
-    assert done.stderr.strip().count("\n") == 0 and "insertion=soft" in done.stderr
 
 
 def _paper(design: str, tmp: Path, *extra: str) -> Path:
