@@ -254,29 +254,31 @@ class SimServices(ToolServices, FrameServices):
         if self.options.check_motion:
             hit = first_contact(self, robot, traj, t, self.options.check_step)
             if hit is not None:
-                keep = max(1, int(np.searchsorted(times, hit.last_free, side="right")))
-                self.twin.start_motion(robot, t, times[:keep], positions[:keep])
+                self._stop_after(robot, t, times, positions, hit.last_free)
                 raise MotionCollision(robot, hit)
         if self.options.check_insertion:
             ins = final_approach_check(self, robot, times, positions, t)
             if ins is not None and (not ins.reached or ins.limited):
-                keep = max(1, int(np.searchsorted(times, ins.stop, side="right")))
-                self.twin.start_motion(robot, t, times[:keep], positions[:keep])
+                self._stop_after(robot, t, times, positions, ins.stop)
                 raise InsertionFailed(robot, ins, t + ins.stop, self.options.insertion.max_force)
         if self.options.check_parts:
             part_hit = held_part_hit(self, robot, times, positions, t)
             if part_hit is not None:
-                keep = max(1, int(np.searchsorted(times, part_hit.last_free, side="right")))
-                self.twin.start_motion(robot, t, times[:keep], positions[:keep])
+                self._stop_after(robot, t, times, positions, part_hit.last_free)
                 raise PartCollision(robot, part_hit, t + part_hit.after)
         if self.options.check_tool:
             thit = tool_hit(self, robot, times, positions, t)
             if thit is not None:
-                keep = max(1, int(np.searchsorted(times, thit.last_free, side="right")))
-                self.twin.start_motion(robot, t, times[:keep], positions[:keep])
+                self._stop_after(robot, t, times, positions, thit.last_free)
                 raise ToolCollision(robot, thit, t + thit.after)
         end = self.twin.start_motion(robot, t, times, positions)
         return None, end - t
+
+    def _stop_after(self, robot: str, t: float, times: np.ndarray, positions: np.ndarray, free: float) -> None:
+        """A refused trajectory (started at `t` [s]) runs only up to its last sample at most
+        `free` [s] in, where the check found it free: the robot stops there."""
+        keep = max(1, int(np.searchsorted(times, free, side="right")))
+        self.twin.start_motion(robot, t, times[:keep], positions[:keep])
 
     def do_get_robot_pose(self, a: Mapping[str, Any], t: float) -> Result:
         return self.twin.tcp(self.twin.robot_id(a["robot"]), t), 0.0
