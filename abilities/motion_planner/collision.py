@@ -2,7 +2,10 @@
 
 Meshes are loaded with trimesh (in metres after `scale`) and cached per file and scale.
 Tools: the Robotiq 2F-85 from airo-models (every collision geometry at the open finger
-position, merged into one mesh in the flange frame); a screwdriver without a mesh is a
+position, merged into one mesh in the URDF's base frame, placed on the flange by
+`robotiq_2f85_mount`: turned a quarter turn about the flange z and by the TCP's rotation so
+the fingers close along the TCP y, the grasps' convention `planning.physical.FINGER_AXIS`,
+as the twin's `abilities.sim.fingers` draws them); a screwdriver without a mesh is a
 cylinder along the flange +z from the flange to `SCREWDRIVER_CLEARANCE` short of the TCP.
 """
 
@@ -76,9 +79,24 @@ def mesh_bvh(path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> 
     return bvh(load_mesh(path, scale))
 
 
+GRIPPER_TURN = np.array([[0.0, -1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+"""A quarter turn about z: the 2F-85 URDF's closing axis (its base x) onto y."""
+
+
+def robotiq_2f85_mount(tcp: np.ndarray) -> np.ndarray:
+    """The 2F-85 URDF base frame in the flange frame (4x4 [m]): turned so the fingers close
+    along the TCP's y (`tcp`, 4x4, the TCP in the flange frame), the flange origin kept. The
+    URDF's fingers close along its base x (pad to pad at q = 0: 92.4 mm along x), and every
+    grasp (recipes, tooling db, the width checks) closes them along the TCP y."""
+    m = np.eye(4)
+    m[:3, :3] = np.asarray(tcp)[:3, :3]
+    return m @ GRIPPER_TURN
+
+
 @cache
 def robotiq_2f85_mesh() -> trimesh.Trimesh:
-    """The Robotiq 2F-85 collision geometry (open) in its base frame = the flange frame [m]."""
+    """The Robotiq 2F-85 collision geometry (open) in its URDF base frame [m] (on the flange
+    by `robotiq_2f85_mount`)."""
     urdf = airo_models.get_urdf_path("robotiq_2f_85")
     model = pin.buildModelFromUrdf(urdf)
     geom = pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(Path(urdf).parent)])
@@ -106,7 +124,7 @@ def tool_shapes(cell: Cell, tool: Tool) -> list[Shape]:
         return [Shape(mesh_bvh(str((base / tool.mesh).resolve())), np.eye(4))]
     name = tool.model.lower().replace("-", "_")
     if tool.kind == "gripper" and ("2f" in name or "robotiq" in name):
-        return [Shape(_robotiq_bvh(), np.eye(4))]
+        return [Shape(_robotiq_bvh(), robotiq_2f85_mount(tool.tcp.matrix()))]
     tcp = np.asarray(tool.tcp.position)
     length = max(float(np.linalg.norm(tcp)) - SCREWDRIVER_CLEARANCE, 0.02)
     axis = tcp / np.linalg.norm(tcp) if np.linalg.norm(tcp) > 1e-9 else np.array([0.0, 0.0, 1.0])

@@ -30,7 +30,7 @@ import numpy as np
 import pinocchio as pin
 import trimesh
 
-from abilities.motion_planner.collision import load_mesh
+from abilities.motion_planner.collision import GRIPPER_TURN, load_mesh, robotiq_2f85_mount
 from planning.sweep import overlap_depth
 
 PADS = ("left_inner_finger_pad", "right_inner_finger_pad")
@@ -39,7 +39,7 @@ PAD_HALF_THICKNESS = 0.003175
 """Half the pad box's thickness across the closing direction [m] (URDF)."""
 Q_MAX = 0.8
 """`finger_joint` upper limit [rad] (URDF): fully closed."""
-TURN = np.array([[0.0, -1.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+TURN = GRIPPER_TURN
 """A quarter turn about z: the URDF's closing axis x onto y."""
 
 
@@ -107,11 +107,9 @@ def link_mesh(link: str) -> trimesh.Trimesh:
 
 def mount(tcp: np.ndarray) -> np.ndarray:
     """The URDF base frame in the flange frame: turned so the fingers close along the TCP's
-    y (`tcp`, 4x4, the TCP in the flange frame), the flange origin kept (the motion
-    planner's collision model is the URDF frame on the flange unturned, `docs/sim.md`)."""
-    m = np.eye(4)
-    m[:3, :3] = tcp[:3, :3]
-    return m @ TURN
+    y (`tcp`, 4x4, the TCP in the flange frame), the flange origin kept; the motion
+    planner's collision model is placed the same way (`collision.robotiq_2f85_mount`)."""
+    return robotiq_2f85_mount(tcp)
 
 
 def finger_poses(width: float, tcp: np.ndarray) -> dict[str, np.ndarray]:
