@@ -159,22 +159,27 @@ def test_held_parts_crossing_in_parallel_fail_naming_both() -> None:
     assert float(ts[free]) - 1e-6 <= err.after and err.after + 0.002 <= float(ts[deep]) + 1e-6  # 500 Hz samples
 
 
-def test_the_twins_open_gripper_is_the_planners_model_turned() -> None:
+def test_the_twins_open_gripper_is_the_planners_model() -> None:
     """The twin's body and finger links fully open are, vertex for vertex, the motion
-    planner's 2F-85 (the URDF's collision geometry merged in its base frame) turned a quarter
-    turn about the flange z (`fingers.mount`): the same URDF, the fingers closing along the TCP
-    y (the grasps') where the planner's close along the flange x."""
-    from abilities.motion_planner.collision import robotiq_2f85_mesh
+    planner's 2F-85 as the planner places it on the flange (`collision.tool_shapes`: the
+    URDF's collision geometry merged in its base frame, turned a quarter turn about the
+    flange z by `robotiq_2f85_mount`): both close the fingers along the TCP y (the grasps'),
+    where the URDF's own frame has them along x."""
+    from abilities.motion_planner.collision import bvh_mesh, robotiq_2f85_mesh, tool_shapes
     from abilities.sim.fingers import base_mesh, mount
+    from fcm.loaders import load_cell
 
-    tcp = Pose.translation(0, 0, 0.15).matrix()
-    planner = robotiq_2f85_mesh().copy().apply_transform(mount(tcp))
+    cell = load_cell(CELL)
+    tool = next(t for t in cell.tools if t.kind == "gripper")
+    tcp = tool.tcp.matrix()
+    (shape,) = tool_shapes(cell, tool)
+    planner = bvh_mesh(shape.geometry).copy().apply_transform(shape.local)
     twin = [base_mesh().copy().apply_transform(mount(tcp)), *finger_meshes(max_opening(), tcp).values()]
     ours = np.unique(np.round(np.vstack([m.vertices for m in twin]), 7), axis=0)
     theirs = np.unique(np.round(np.asarray(planner.vertices), 7), axis=0)
     assert ours.shape == theirs.shape and np.allclose(ours, theirs, atol=1e-6)
-    # the twin's pads (the geometry 5-15 mm above the TCP) spread along y, the planner's along x
-    for pts, spread, thin in ((ours, 1, 0), (np.asarray(robotiq_2f85_mesh().vertices), 0, 1)):
+    # the pads (the geometry 5-15 mm above the TCP) spread along y; in the URDF frame along x
+    for pts, spread, thin in ((ours, 1, 0), (theirs, 1, 0), (np.asarray(robotiq_2f85_mesh().vertices), 0, 1)):
         near_tcp = pts[np.abs(pts[:, 2] - 0.14) < 0.005]
         assert np.ptp(near_tcp[:, spread]) > 0.09 and np.ptp(near_tcp[:, thin]) < 0.03
 
