@@ -18,7 +18,7 @@ import trimesh
 from sim_fixtures import CELL, DESIGN, TOOLING, Caller
 
 from abilities.sim.backend import SimBackend, from_files
-from abilities.sim.errors import PartCollision, ToolCollision
+from abilities.sim.errors import MotionCollision, PartCollision, ToolCollision
 from abilities.sim.fingers import finger_meshes, max_opening
 from abilities.sim.part_check import PartCheckOptions
 from fcm.mesh import part_mesh
@@ -77,7 +77,9 @@ def _open_fingers(backend: SimBackend, q: list[float]) -> dict[str, trimesh.Trim
 def test_open_fingers_sweeping_through_a_neighbour_fail_naming_it(backend: SimBackend, call: Caller) -> None:
     """B 10 mm beside A: the TCP's path down to A's grasp is free (B's near face is 30 mm off
     the TCP), but the open fingers (86 mm between the pads, up to 74 mm off the TCP along y)
-    come down through B."""
+    come down through B. The robot-robot check (`check_motion`, the planner's world, whose
+    2F-85 is the same turned geometry) is off: the exact tool check alone must find it."""
+    backend.services.options = replace(backend.services.options, check_motion=False)
     approach, tcp = _approach(backend, call, 0.010)
     b = _placed(backend, "B", backend.part_poses()["B"])
     assert not b.contains([tcp.position])[0]
@@ -96,6 +98,14 @@ def test_open_fingers_sweeping_through_a_neighbour_fail_naming_it(backend: SimBa
     assert float(times[5 * free]) - 1e-9 <= e.after and e.after + float(times[1]) <= float(times[5 * deep]) + 1e-9
     # the depth: the thickness of the deepest intersection at the end, bounded by B's 40 mm and positive
     assert 0 < e.depth <= 0.040 + 1e-6
+
+
+def test_the_robot_motion_check_sees_the_open_fingers_in_the_neighbour_too(backend: SimBackend, call: Caller) -> None:
+    """The same approach with every check on: the planner's world (its 2F-85 placed like the
+    twin's, fingers along the TCP y) finds the gripper in B first and stops the robot."""
+    approach, _ = _approach(backend, call, 0.010)
+    with pytest.raises(MotionCollision, match=r"robot 'ur_right' collides .*: gripper-B"):
+        call("execute_trajectory", robot="ur_right", trajectory=approach)
 
 
 def test_a_neighbour_clear_of_the_open_fingers_passes(backend: SimBackend, call: Caller) -> None:
