@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from abilities.sim.insertion import Insertion, Solid, simulate
-from abilities.sim.part_check import dh_fk_many
+from abilities.sim.part_check import dh_fk_many, rotation_angle
 from abilities.sim.shells import box_solid
 from fcm.pose import Pose
 
@@ -46,10 +46,6 @@ class ApproachOptions:
     capture_angle: float = 0.0875
 
 
-def _angle(r: np.ndarray) -> float:
-    return float(np.arccos(np.clip((np.trace(r) - 1) / 2, -1.0, 1.0)))
-
-
 def approach_axis(poses: np.ndarray, target: np.ndarray, directions: list[np.ndarray], direction_angle: float,
                   o: ApproachOptions) -> np.ndarray | None:
     """The insertion direction (unit, cell frame) along which `poses` (N x 4 x 4) are a final
@@ -59,14 +55,14 @@ def approach_axis(poses: np.ndarray, target: np.ndarray, directions: list[np.nda
     length = float(np.linalg.norm(d))
     if length <= 0 or float(np.linalg.norm(end - target[:3, 3])) > o.capture:
         return None
-    if _angle(poses[-1, :3, :3].T @ target[:3, :3]) > o.capture_angle:
+    if rotation_angle(poses[-1, :3, :3].T @ target[:3, :3]) > o.capture_angle:
         return None
     u = d / length
     axis = next((np.asarray(a, dtype=float) for a in directions if float(np.dot(u, a)) >= np.cos(direction_angle)), None)
     if axis is None:
         return None
     rel = np.einsum("ji,njk->nik", poses[0, :3, :3], poses[:, :3, :3])
-    if np.any(np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0)) > o.turn):
+    if np.any(rotation_angle(rel) > o.turn):
         return None
     off = poses[:, :3, 3] - start
     off = off - np.outer(off @ u, u)

@@ -12,7 +12,7 @@ from collections.abc import Collection
 
 import numpy as np
 
-from abilities.sim.part_check import dh_fk_many
+from abilities.sim.part_check import dh_fk_many, rotation_angle
 from abilities.sim.twin import TwinState
 
 
@@ -56,7 +56,7 @@ def step_bound(poses: np.ndarray, radius: float) -> float:
         return 0.0
     dp = np.linalg.norm(np.diff(poses[:, :3, 3], axis=0), axis=1)
     r = np.einsum("nji,njk->nik", poses[:-1, :3, :3], poses[1:, :3, :3])
-    angle = np.arccos(np.clip((np.trace(r, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0))
+    angle = rotation_angle(r)
     return float(np.max(dp + angle * radius))
 
 

@@ -31,6 +31,7 @@ import pinocchio as pin
 import trimesh
 
 from abilities.motion_planner.collision import GRIPPER_TURN, load_mesh, robotiq_2f85_mount
+from planning.liaison import fcl_model
 from planning.sweep import overlap_depth
 
 PADS = ("left_inner_finger_pad", "right_inner_finger_pad")
@@ -147,22 +148,14 @@ def finger_meshes(width: float, tcp: np.ndarray) -> dict[str, trimesh.Trimesh]:
     return {k: link_mesh(k).copy().apply_transform(p) for k, p in finger_poses(width, tcp).items()}
 
 
-def _bvh_model(mesh: trimesh.Trimesh) -> fcl.BVHModel:
-    model = fcl.BVHModel()
-    model.beginModel(len(mesh.vertices), len(mesh.faces))
-    model.addSubModel(np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int32))
-    model.endModel()
-    return model
-
-
 def _bvh(mesh: trimesh.Trimesh) -> fcl.CollisionObject:
-    return fcl.CollisionObject(_bvh_model(mesh), fcl.Transform())
+    return fcl.CollisionObject(fcl_model(mesh), fcl.Transform())
 
 
 @cache
 def _link_bvh(link: str) -> fcl.BVHModel:
     """Finger link `link`'s BVH in its own frame (built once)."""
-    return _bvh_model(link_mesh(link))
+    return fcl_model(link_mesh(link))
 
 
 def finger_objects(width: float, tcp: np.ndarray, flange: np.ndarray) -> dict[str, fcl.CollisionObject]:

@@ -37,7 +37,9 @@ import mujoco
 import numpy as np
 import trimesh
 
-from abilities.sim.shells import is_convex, near, prisms, tri_boxes
+from abilities.sim.part_check import rotation_angle, world_box
+from abilities.sim.shells import is_convex, near, prisms
+from planning.raycast import triangle_boxes
 from planning.tool_matching import PRESS_FORCE_LIMIT
 
 
@@ -101,17 +103,12 @@ def _add_mesh(spec: mujoco.MjSpec, body: mujoco.MjsBody, name: str, verts: np.nd
                   conaffinity=3 - group, friction=[o.friction, 0.005, 0.0001], solref=list(o.solref), density=0)
 
 
-def _world_box(corners: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    p = corners @ m[:3, :3].T + m[:3, 3]
-    return p.min(axis=0), p.max(axis=0)
-
-
 def _start_index(moving: Solid, poses: np.ndarray, statics: Mapping[str, tuple[np.ndarray, np.ndarray]],
                  grow: float) -> int:
     """The first sample at which the held part's box comes within `grow` [m] of a static box."""
     corners = trimesh.bounds.corners(moving.mesh.bounds)
     for i, m in enumerate(poses):
-        lo, hi = _world_box(corners, m)
+        lo, hi = world_box(corners, m)
         if any(np.all(lo <= b[1] + grow) and np.all(hi >= b[0] - grow) for b in statics.values()):
             return max(0, i - 1)
     return len(poses) - 1
@@ -125,8 +122,8 @@ def simulate(part: str, moving: Solid, poses: np.ndarray, times: np.ndarray, tar
     against the static parts `statics` and the boxes `boxes` (id -> corners, `box_solid`);
     `tolerance` [m]: how close to `target` the part must end."""
     o = options
-    lo_path, hi_path = _world_box(trimesh.bounds.corners(moving.mesh.bounds), poses[0])
-    lo_end, hi_end = _world_box(trimesh.bounds.corners(moving.mesh.bounds), poses[-1])
+    lo_path, hi_path = world_box(trimesh.bounds.corners(moving.mesh.bounds), poses[0])
+    lo_end, hi_end = world_box(trimesh.bounds.corners(moving.mesh.bounds), poses[-1])
     swept = (np.minimum(lo_path, lo_end), np.maximum(hi_path, hi_end))
     spec = mujoco.MjSpec()
     spec.option.timestep = o.timestep
@@ -137,7 +134,7 @@ def simulate(part: str, moving: Solid, poses: np.ndarray, times: np.ndarray, tar
     regions: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for pid, s in statics.items():
         v = np.asarray(s.mesh.vertices) @ s.pose[:3, :3].T + s.pose[:3, 3]
-        lo, hi = tri_boxes(v, np.asarray(s.mesh.faces))
+        lo, hi = triangle_boxes(v[np.asarray(s.mesh.faces)], 0.0)
         keep = near(lo, hi, swept, o.margin)
         if not keep.any():
             continue
@@ -174,7 +171,7 @@ def simulate(part: str, moving: Solid, poses: np.ndarray, times: np.ndarray, tar
     else:
         rest = (poses[-1] @ frame)[:3, 3] - m0[:3, 3]
         v = (np.asarray(moving.mesh.vertices) - center) @ m0[:3, :3].T + m0[:3, 3]
-        lo, hi = tri_boxes(v, np.asarray(moving.mesh.faces))
+        lo, hi = triangle_boxes(v[np.asarray(moving.mesh.faces)], 0.0)
         lo, hi = np.minimum(lo, lo + rest), np.maximum(hi, hi + rest)
         keep = np.zeros(len(moving.mesh.faces), dtype=bool)
         for b in regions.values():
@@ -195,7 +192,7 @@ def _quat(r: np.ndarray) -> np.ndarray:
 def _off(m: np.ndarray, goal: np.ndarray) -> tuple[float, float]:
     """Distance [m] and angle [rad] of pose `m` from `goal` (4x4 each)."""
     rel = m[:3, :3].T @ goal[:3, :3]
-    return float(np.linalg.norm(m[:3, 3] - goal[:3, 3])), float(np.arccos(np.clip((np.trace(rel) - 1) / 2, -1.0, 1.0)))
+    return float(np.linalg.norm(m[:3, 3] - goal[:3, 3])), float(rotation_angle(rel))
 
 
 def _mat(q: np.ndarray) -> np.ndarray:

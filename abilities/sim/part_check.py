@@ -137,9 +137,15 @@ def _meets(s: _Solid, o: _Solid, rel: np.ndarray, w: np.ndarray, length: float) 
         segments_cross(o.part, s_seeds, s_seeds + length * w_in_o)
 
 
-def _box(corners: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def world_box(corners: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The axis-aligned box (lo, hi [m]) of the box `corners` (8 x 3) moved by the pose `m` (4x4)."""
     pts = corners @ m[:3, :3].T + m[:3, 3]
     return pts.min(axis=0), pts.max(axis=0)
+
+
+def rotation_angle(r: np.ndarray) -> np.ndarray:
+    """The angle [rad] of a rotation matrix `r` (3 x 3, or N x 3 x 3: N angles)."""
+    return np.arccos(np.clip((np.trace(r, axis1=-2, axis2=-1) - 1) / 2, -1.0, 1.0))
 
 
 def segments(poses: np.ndarray, radius: float, deviation: float, window: int = 400) -> list[int]:
@@ -152,7 +158,7 @@ def segments(poses: np.ndarray, radius: float, deviation: float, window: int = 4
     while i < n - 1:
         end = min(n, i + 1 + window)
         rel = np.einsum("ji,njk->nik", poses[i, :3, :3], poses[i + 1:end, :3, :3])
-        angle = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0))
+        angle = rotation_angle(rel)
         over = np.nonzero(angle * radius > deviation)[0]
         j = i + 1 + (int(over[0]) - 1 if len(over) else end - 2 - i)
         j = max(j, i + 1)
@@ -180,12 +186,12 @@ def check_motion(geo: PartGeometry, part: str, poses: np.ndarray, times: np.ndar
     `final`: the part's assembled pose and its allowed insertion directions (unit, cell
     frame), for the final-approach allowance of overlapping mating parts."""
     me = geo.solid(part)
-    boxes = {k: _box(geo.solid(k).corners, m) for k, m in others.items()}
+    boxes = {k: world_box(geo.solid(k).corners, m) for k, m in others.items()}
     keep = segments(poses, me.radius, options.deviation)
     for a, b in zip(keep, [*keep[1:], keep[-1]], strict=True):
         m0, m1 = poses[a], poses[b]
-        lo0, hi0 = _box(me.corners, m0)
-        lo1, hi1 = _box(me.corners, m1)
+        lo0, hi0 = world_box(me.corners, m0)
+        lo1, hi1 = world_box(me.corners, m1)
         lo, hi = np.minimum(lo0, lo1) - options.deviation, np.maximum(hi0, hi1) + options.deviation
         step = m0[:3, :3].T @ (m1[:3, 3] - m0[:3, 3])
         length = float(np.linalg.norm(step))
@@ -207,7 +213,7 @@ def _is_final(m0: np.ndarray, m1: np.ndarray, final: tuple[np.ndarray, Sequence[
     if float(np.linalg.norm(m1[:3, 3] - goal[:3, 3])) > o.at_pose:
         return False
     r = m1[:3, :3].T @ goal[:3, :3]
-    if np.arccos(np.clip((np.trace(r) - 1) / 2, -1.0, 1.0)) > o.at_angle:
+    if rotation_angle(r) > o.at_angle:
         return False
     d = m1[:3, 3] - m0[:3, 3]
     ln = float(np.linalg.norm(d))

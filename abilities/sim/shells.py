@@ -13,12 +13,6 @@ import numpy as np
 import trimesh
 
 
-def tri_boxes(v: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per-triangle bounding boxes (lo, hi: N x 3) of vertices `v` and faces `f`."""
-    t = v[f]
-    return t.min(axis=1), t.max(axis=1)
-
-
 def near(lo: np.ndarray, hi: np.ndarray, box: tuple[np.ndarray, np.ndarray], grow: float) -> np.ndarray:
     """Which boxes (lo, hi: N x 3) come within `grow` [m] of `box`."""
     return np.all(lo <= box[1] + grow, axis=1) & np.all(hi >= box[0] - grow, axis=1)

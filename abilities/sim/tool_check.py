@@ -51,12 +51,13 @@ from abilities.sim.carried import carried_poses, near_box, relative, step_bound
 from abilities.sim.fingers import base_mesh, finger_meshes, max_opening, mount
 from abilities.sim.part_check import (
     PartCheckOptions,
-    _box,
     _is_final,
     _meets,
     _Solid,
     dh_fk_many,
+    rotation_angle,
     segments,
+    world_box,
 )
 from abilities.sim.twin import PartInstance
 from fcm.cell import Cell, Tool
@@ -180,7 +181,7 @@ def tool_hit(services: SimServices, robot: str, times: np.ndarray, positions: np
         obstacles[f"jig {j.id}"] = _Obstacle(jig, jig.mesh, pose)
     finals = _finals(services, held)
     margin = options.deviation + step_bound(flanges, radius)
-    static = {k: o for k, o in obstacles.items() if near_box(flanges, radius, *_box(o.solid.corners, o.pose), margin).any()}
+    static = {k: o for k, o in obstacles.items() if near_box(flanges, radius, *world_box(o.solid.corners, o.pose), margin).any()}
     hit = _sweep(tool.id, links, flanges, times, static, finals, _ends(tool, flanges), options)
     if hit is not None:
         return hit
@@ -241,14 +242,10 @@ def _straight_end(m0: np.ndarray, m1: np.ndarray, ends: Sequence[tuple[np.ndarra
     d = m1[:3, 3] - m0[:3, 3]
     ln = float(np.linalg.norm(d))
     for rot, z in ends:
-        turned = max(_angle(rot.T @ m0[:3, :3]), _angle(rot.T @ m1[:3, :3]))
+        turned = float(max(rotation_angle(rot.T @ m0[:3, :3]), rotation_angle(rot.T @ m1[:3, :3])))
         if turned <= o.at_angle and (ln == 0 or abs(float(np.dot(d / ln, z))) >= np.cos(o.direction_angle)):
             return True
     return False
-
-
-def _angle(r: np.ndarray) -> float:
-    return float(np.arccos(np.clip((np.trace(r) - 1) / 2, -1.0, 1.0)))
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -273,7 +270,7 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, tim
         return None
     radius = max(s.radius for _, s in links)
     margin = options.deviation + step_bound(poses, radius)
-    boxes = {k: _box(o.solid.corners, o.pose) for k, o in obstacles.items()}
+    boxes = {k: world_box(o.solid.corners, o.pose) for k, o in obstacles.items()}
     mask = np.zeros(len(poses), dtype=bool)
     for lo, hi in boxes.values():
         mask |= near_box(poses, radius, lo, hi, margin)
@@ -289,8 +286,8 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, tim
             final = any(_is_final(m0 @ off, m1 @ off, f, options) for off, f in finals)
             hits = []
             for name, link in links:
-                lo0, hi0 = _box(link.corners, m0)
-                lo1, hi1 = _box(link.corners, m1)
+                lo0, hi0 = world_box(link.corners, m0)
+                lo1, hi1 = world_box(link.corners, m1)
                 lo, hi = np.minimum(lo0, lo1) - options.deviation, np.maximum(hi0, hi1) + options.deviation
                 for k, o in obstacles.items():
                     blo, bhi = boxes[k]
