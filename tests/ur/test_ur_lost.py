@@ -61,6 +61,17 @@ def nudge(b: UrBackend, robot: str, delta: float) -> None:
     call(b, "execute_trajectory", robot=robot, trajectory=[q.tolist(), (q + np.array([delta, 0, 0, 0, 0, 0])).tolist()])
 
 
+def start_moving(b: UrBackend, robot: str, delta: float, seconds: float) -> int:
+    """Start `robot`'s first joint moving by `delta` [rad] over `seconds` [s] and wait until it
+    is under way (0.02 rad); returns the call id."""
+    arm = b.arms[robot]
+    q = arm.joints()
+    cid = start(b, "execute_trajectory", robot=robot, trajectory={"times": [0.0, seconds], "positions": [
+        q.tolist(), (q + np.array([delta, 0, 0, 0, 0, 0])).tolist()]})
+    assert wait_for(lambda: arm.joints()[0] > q[0] + 0.02)  # under way
+    return cid
+
+
 def wait(b: UrBackend, what: Any, timeout: float = 30.0) -> bool:
     """Wait on the supervisor's condition until `what()` holds."""
     with b.supervisor.changed:
@@ -94,11 +105,7 @@ def test_the_guard_stops_every_arm_while_this_process_holds_the_interpreter(arms
     ur_right to stand, and only then writes to the pipe the call is blocked on."""
     emus = arms()
     b = connect(backends, emus)
-    right = b.arms["ur_right"]
-    q = right.joints()
-    cid = start(b, "execute_trajectory", robot="ur_right", trajectory={"times": [0.0, 8.0], "positions": [
-        q.tolist(), (q + np.array([0.8, 0, 0, 0, 0, 0])).tolist()]})
-    assert wait_for(lambda: right.joints()[0] > q[0] + 0.02)  # under way
+    cid = start_moving(b, "ur_right", 0.8, 8.0)
     r, w = os.pipe()
     helper = subprocess.Popen([sys.executable, "-c", HELPER, str(emus["ur_left"].process.pid), emus["ur_right"].host,
                                str(w)], pass_fds=(w,), env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
@@ -154,11 +161,7 @@ def test_a_reconnected_arm_that_moved_meanwhile_is_not_trusted(arms: Arms, backe
 def test_an_arm_lost_while_an_arm_moves_is_not_reconnected(arms: Arms, backends: list[UrBackend]) -> None:
     emus = arms()
     b = connect(backends, emus)
-    right = b.arms["ur_right"]
-    q = right.joints()
-    cid = start(b, "execute_trajectory", robot="ur_right", trajectory={"times": [0.0, 3.0], "positions": [
-        q.tolist(), (q + np.array([0.3, 0, 0, 0, 0, 0])).tolist()]})
-    assert wait_for(lambda: right.joints()[0] > q[0] + 0.02)
+    cid = start_moving(b, "ur_right", 0.3, 3.0)
     q_left = b.arms["ur_left"].joints()
     emus["ur_left"].process.kill()
     done = b.wait_next()
