@@ -46,7 +46,7 @@ def loads() -> dict[str, Callable[[], None]]:
     def bvh() -> None:
         for _ in range(2):
             m = fcl.BVHModel()
-            m.beginModel(len(sphere.vertices), len(sphere.faces))
+            m.beginModel(len(sphere.faces), len(sphere.vertices))
             m.addSubModel(sphere.vertices, sphere.faces)
             m.endModel()
 

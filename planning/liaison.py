@@ -28,7 +28,7 @@ DEFAULT_CONTACT_RATIO = 0.01
 def fcl_model(mesh: trimesh.Trimesh) -> fcl.BVHModel:
     """An fcl BVH (OBB-RSS) model of a triangle mesh, same units as the mesh."""
     model = fcl.BVHModel()
-    model.beginModel(len(mesh.vertices), len(mesh.faces))
+    model.beginModel(len(mesh.faces), len(mesh.vertices))
     model.addSubModel(np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int32))
     model.endModel()
     return model

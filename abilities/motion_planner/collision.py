@@ -48,7 +48,7 @@ _BVH_MESHES: dict[int, tuple[fcl.BVHModel, trimesh.Trimesh]] = {}
 def bvh(mesh: trimesh.Trimesh) -> fcl.BVHModel:
     """An OBBRSS BVH of a triangle mesh [m] (the mesh is kept: `bvh_mesh`)."""
     model = fcl.BVHModel()
-    model.beginModel(len(mesh.vertices), len(mesh.faces))
+    model.beginModel(len(mesh.faces), len(mesh.vertices))
     model.addSubModel(np.asarray(mesh.vertices, dtype=float), np.asarray(mesh.faces, dtype=np.int32))
     model.endModel()
     _BVH_MESHES[id(model)] = (model, mesh)

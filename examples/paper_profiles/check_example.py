@@ -64,7 +64,7 @@ def min_distance(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
     """Smallest distance [m] between two meshes (python-fcl)."""
     def obj(m: trimesh.Trimesh) -> fcl.CollisionObject:
         bvh = fcl.BVHModel()
-        bvh.beginModel(len(m.vertices), len(m.faces))
+        bvh.beginModel(len(m.faces), len(m.vertices))
         bvh.addSubModel(np.asarray(m.vertices), np.asarray(m.faces, dtype=np.int32))
         bvh.endModel()
         return fcl.CollisionObject(bvh, fcl.Transform())
