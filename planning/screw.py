@@ -67,16 +67,8 @@ def radial(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray) -> tuple
     return z, r
 
 
-def revolution_hull(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray) -> trimesh.Trimesh:
-    """A solid of revolution about the axis that contains `mesh` turned by any angle [m].
-
-    Between consecutive vertex heights along the axis, the hull is the annulus from the
-    smallest to the largest distance from the axis of the triangles that reach that slab
-    (a triangle's largest distance from a line is at a vertex; its smallest is bounded below
-    by 0 where it spans the axis, else by its nearest vertex less its size), revolved once
-    (manifold3d); more than 512 slabs are merged into wider ones. Its circle is a 96-gon
-    circumscribing the true radius, so the hull contains the part.
-    """
+def _profile(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray) -> list[tuple[float, float, float, float]]:
+    """The annuli (z0, z1, r0, r1) [m] of `revolution_hull`, in order along the axis."""
     z, r = radial(mesh, origin, axis)
     faces = np.asarray(mesh.faces)
     fz_lo, fz_hi = z[faces].min(axis=1), z[faces].max(axis=1)
@@ -95,25 +87,97 @@ def revolution_hull(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray)
                 rows[-1] = (rows[-1][0], float(b), min(rows[-1][2], r0), max(rows[-1][3], r1))  # one annulus
             else:
                 rows.append((float(a), float(b), r0, r1))
-    if not rows:
+    return rows
+
+
+def _revolve(runs: list[list[tuple[float, float, float, float]]], origin: np.ndarray, axis: np.ndarray) -> trimesh.Trimesh:
+    """The solid of revolution about the axis of each run of annuli (one closed profile per
+    run, revolved once as a 96-gon circumscribing its radii), in the assembly frame [m]."""
+    contours = []
+    for rows in runs:
+        outer = [(r1, z) for a, b, _, r1 in rows for z in (a, b)]
+        inner = [(r0, z) for a, b, r0, _ in reversed(rows) for z in (b, a)]
+        contours.append(np.array(outer + inner, dtype=float))
+    if not contours:
         return trimesh.Trimesh()
-    outer = [(r1, z) for a, b, _, r1 in rows for z in (a, b)]
-    inner = [(r0, z) for a, b, r0, _ in reversed(rows) for z in (b, a)]
-    contour = [np.array(outer + inner, dtype=float)]
     fill = getattr(mf, "FillRule", None)  # manifold3d 4 dropped it: Positive is then the only rule
-    profile = mf.CrossSection(contour, fill.Positive) if fill is not None else mf.CrossSection(contour)
+    profile = mf.CrossSection(contours, fill.Positive) if fill is not None else mf.CrossSection(contours)
     out = _mesh(mf.Manifold.revolve(profile, _SEGMENTS))
     out.apply_transform(np.block([[_frame(axis), origin[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
     return out
 
 
-def outside_thread(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray, radius: float) -> trimesh.Trimesh:
-    """`mesh` less the infinite cylinder of `radius` [m] about the thread axis."""
-    length = 4.0 * float(np.linalg.norm(mesh.extents)) + 4.0 * float(np.linalg.norm(np.asarray(mesh.centroid) - origin))
-    cyl = mf.Manifold.cylinder(length, radius, radius, _SEGMENTS).translate((0.0, 0.0, -length / 2))
+def revolution_hull(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray) -> trimesh.Trimesh:
+    """A solid of revolution about the axis that contains `mesh` turned by any angle [m].
+
+    Between consecutive vertex heights along the axis, the hull is the annulus from the
+    smallest to the largest distance from the axis of the triangles that reach that slab
+    (a triangle's largest distance from a line is at a vertex; its smallest is bounded below
+    by 0 where it spans the axis, else by its nearest vertex less its size), revolved once
+    (manifold3d); more than 512 slabs are merged into wider ones. Its circle is a 96-gon
+    circumscribing the true radius, so the hull contains the part.
+    """
+    rows = _profile(mesh, origin, axis)
+    return _revolve([rows] if rows else [], origin, axis)
+
+
+def clip_rows(rows: list[tuple[float, float, float, float]], radius: float) -> list[list[tuple[float, float, float, float]]]:
+    """The annuli (z0, z1, r0, r1) [m] of a profile cut to radii >= `radius` [m], those wholly
+    inside it dropped, in runs of consecutive kept annuli (one closed profile each)."""
+    runs: list[list[tuple[float, float, float, float]]] = [[]]
+    for a, b, r0, r1 in rows:
+        if r1 <= radius:
+            runs.append([])  # the run is broken: its next annulus starts a new profile
+            continue
+        runs[-1].append((a, b, max(r0, radius), r1))
+    return [r for r in runs if r]
+
+
+def clipped_hull(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray, radius: float) -> trimesh.Trimesh:
+    """`revolution_hull` less the infinite cylinder of `radius` [m] about the axis (`clip_rows`).
+    Translating along the axis maps the cylinder onto itself, so this hull swept along the axis
+    is the full hull's sweep less the cylinder: testing it against a part is testing the full
+    hull against that part outside the cylinder."""
+    return _revolve(clip_rows(_profile(mesh, origin, axis), radius), origin, axis)
+
+
+def axis_distance(tri: np.ndarray, origin: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Each triangle's smallest distance [m] from the axis line (n x 3 x 3 -> n): the distance
+    from the axis point to the triangle projected onto a plane across the axis (0 where the
+    projection holds it), so every point of the triangle is at least that far out."""
     frame = _frame(axis)
-    cyl = cyl.transform(np.column_stack([frame, origin]))
-    return _mesh(_solid(mesh) - cyl)
+    p = (tri - origin) @ frame[:, :2]  # n x 3 x 2: coordinates across the axis
+    a, b, c = p[:, 0], p[:, 1], p[:, 2]
+
+    def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+
+    s1, s2, s3 = cross(b - a, -a), cross(c - b, -b), cross(a - c, -c)
+    holds = ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
+
+    def seg(u: np.ndarray, v: np.ndarray) -> np.ndarray:  # distance from 0 to segment u-v
+        d = v - u
+        t = np.clip(-np.einsum("ij,ij->i", u, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-300), 0.0, 1.0)
+        return np.linalg.norm(u + t[:, None] * d, axis=1)
+
+    return np.where(holds, 0.0, np.minimum(np.minimum(seg(a, b), seg(b, c)), seg(c, a)))
+
+
+def outside_part(part: SweptPart, origin: np.ndarray, axis: np.ndarray, radius: float) -> SweptPart | None:
+    """The triangles of `part` that reach out to `radius` [m] from the axis or beyond, as a
+    part of its own (None: none do). A triangle whose vertices are all nearer lies wholly
+    inside the cylinder of that radius (a convex solid), and so does every closed piece of
+    `part` made only of such triangles: what lies outside the cylinder meets only the kept
+    triangles, and a closed piece wholly outside it is kept whole (its one-vertex segment
+    test, `planning.sweep`, still sees it)."""
+    rel = part.vertices - origin
+    r = np.linalg.norm(rel - np.outer(rel @ axis, axis), axis=1)
+    keep = r[part.faces].max(axis=1) >= radius
+    if not np.any(keep):
+        return None
+    faces = part.faces[keep]
+    used, inverse = np.unique(faces, return_inverse=True)
+    return SweptPart.of(trimesh.Trimesh(part.vertices[used], inverse.reshape(-1, 3), process=False))
 
 
 def major_radius(checker: FeasibilityChecker, joint: Joint, origin: np.ndarray, axis: np.ndarray) -> float:
@@ -145,33 +209,37 @@ def check_screw(checker: FeasibilityChecker, base: frozenset[str], moving: froze
         why = f"{mv}: threaded joints {', '.join(t.id for t in threads)} are not coaxial: cannot be unscrewed together"
         return JoinResult(base, moving, False, None, [why], {}, (), "screw")
     partners = {p for t in threads for p in t.parts if p in base}
-    radius = max(major_radius(checker, t, origin, axis) for t in threads)
-    hulls = {}
+    cut = max(major_radius(checker, t, origin, axis) for t in threads) * (1 + 1e-3) + checker.tolerance_m
+    order = [b for b in [*checker._ids, *checker._obstacles] if b not in moving and (b in base or b in checker._obstacles)]
+    rest = {b: checker._parts[b] for b in order if b not in partners}
+    # the full hull against everything but the thread's partners; against those, the hull
+    # less the cylinder of the thread's major radius (inside it the thread is the contact)
+    hulls: list[tuple[SweptPart, dict[str, SweptPart]]] = []
+    clipped: list[SweptPart] = []
     for m in sorted(moving):
-        hull = revolution_hull(checker._meshes[m], origin, axis)
-        hulls[m] = SweptPart.of(checker._shrunk(hull), hull)
-    against: dict[str, SweptPart] = {}
-    for b in [*checker._ids, *checker._obstacles]:
-        if b in moving or (b not in base and b not in checker._obstacles):
-            continue
-        if b in partners:
-            cut = outside_thread(checker._meshes[b], origin, axis, radius * (1 + 1e-3) + checker.tolerance_m)
-            if len(cut.faces):
-                against[b] = SweptPart.of(checker._shrunk(cut), cut)
-        else:
-            against[b] = checker._parts[b]
+        rows = _profile(checker._meshes[m], origin, axis)
+        if rest and rows:
+            hull = _revolve([rows], origin, axis)
+            hulls.append((SweptPart.of(checker._shrunk(hull), hull), rest))
+        outer = _revolve(clip_rows(rows, cut), origin, axis)
+        if len(outer.faces):
+            clipped.append(SweptPart.of(checker._shrunk(outer), outer))
+    if clipped:  # every point of the clipped hulls is at least `near` from the axis
+        near = min(float(axis_distance(c.tri, origin, axis).min()) for c in clipped)
+        outside = {b: o for b in order if b in partners and (o := outside_part(checker._parts[b], origin, axis, near)) is not None}
+        hulls += [(c, outside) for c in clipped if outside]
     blocked: list[str] = []
     blockers: dict[str, tuple[str, ...]] = {}
     free: list[Vec] = []
     for sense in (1.0, -1.0):
         d = tuple(float(c) * sense + 0.0 for c in axis)
         hit: set[str] = set()
-        for hull in hulls.values():
+        for hull, against in hulls:
             found, n = sweep_hits(hull, against, tuple(-c for c in d), start=True)  # type: ignore[arg-type]
             checker._queries += n
             hit |= set(found)
         if hit:
-            names = tuple(p for p in against if p in hit)
+            names = tuple(p for p in order if p in hit)
             blockers[direction_name(d)] = names  # type: ignore[arg-type]
             blocked.append(f"{mv} screwed in along {direction_name(d)}: blocked by {', '.join(names)}")  # type: ignore[arg-type]
         else:
