@@ -225,19 +225,29 @@ def shrink(mesh: trimesh.Trimesh, offset: float, own_normals: bool = False) -> t
     faces = np.asarray(mesh.faces)
     cos = np.ones(len(v0))
     shortest = np.full(len(v0), np.inf)
+    corners = v0[faces]
     for k in range(3):
         np.minimum.at(cos, faces[:, k], np.einsum("ij,ij->i", vn[faces[:, k]], fn))
-        length = np.linalg.norm(v0[faces[:, (k + 1) % 3]] - v0[faces[:, k]], axis=1)
+        e = corners[:, (k + 1) % 3] - corners[:, k]
+        length = np.sqrt(e[:, 0] * e[:, 0] + e[:, 1] * e[:, 1] + e[:, 2] * e[:, 2])  # np.linalg.norm's sum, in its order
         np.minimum.at(shortest, faces[:, k], length)
         np.minimum.at(shortest, faces[:, (k + 1) % 3], length)
     step = np.minimum(offset / np.clip(cos, 0.25, 1.0), 0.45 * shortest)
+    todo = np.arange(len(faces))  # the faces whose vertices moved since they were last tested
     for _ in range(8):
-        v = v0 - step[:, None] * vn
-        tri = v[faces]
-        turned = np.einsum("ij,ij->i", _cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn) <= 0
-        if not np.any(turned):
+        if len(todo) == len(faces):
+            tri = (v0 - step[:, None] * vn)[faces]
+            turned = np.flatnonzero(np.einsum("ij,ij->i", _cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn) <= 0)
+        else:
+            f = faces[todo]
+            tri = v0[f] - step[f][:, :, None] * vn[f]
+            turned = todo[np.einsum("ij,ij->i", _cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn[todo]) <= 0]
+        if not len(turned):
             break
-        step[np.unique(faces[turned])] *= 0.5
+        moved = np.zeros(len(v0), dtype=bool)
+        moved[faces[turned]] = True
+        step[moved] *= 0.5
+        todo = np.flatnonzero(moved[faces].any(axis=1))  # a face none of whose vertices moved is as it was
     return trimesh.Trimesh(v0 - step[:, None] * vn, mesh.faces, process=False)
 
 
