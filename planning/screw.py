@@ -20,7 +20,6 @@ match): that is the design's declaration to make.
 
 from __future__ import annotations
 
-import itertools
 from typing import TYPE_CHECKING
 
 import manifold3d as mf
@@ -78,15 +77,24 @@ def _profile(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray) -> lis
     levels = np.unique(np.round(z, 9))
     if len(levels) > _MAX_SLABS + 1:  # merge slabs (each merged one spans its parts: still contains them)
         levels = np.unique(np.concatenate([levels[:: max(1, len(levels) // _MAX_SLABS)], levels[-1:]]))
+    # slab k = [levels[k], levels[k + 1]] holds the faces with fz_lo <= levels[k + 1] and fz_hi >= levels[k]
+    slabs = len(levels) - 1
+    first = np.maximum(np.searchsorted(levels, fz_lo, "left") - 1, 0)
+    last = np.minimum(np.searchsorted(levels, fz_hi, "right") - 1, slabs - 1)
+    span = np.maximum(last - first + 1, 0)
+    face = np.repeat(np.arange(len(faces)), span)
+    slab = first[face] + np.arange(len(face)) - np.repeat(np.cumsum(span) - span, span)
+    lo, hi = np.full(max(slabs, 0), np.inf), np.full(max(slabs, 0), -np.inf)
+    np.minimum.at(lo, slab, fr_lo[face])
+    np.maximum.at(hi, slab, fr_hi[face])
+    used = np.bincount(slab, minlength=max(slabs, 0)) > 0
     rows: list[tuple[float, float, float, float]] = []
-    for a, b in itertools.pairwise(levels):
-        on = (fz_lo <= b) & (fz_hi >= a)
-        if np.any(on):
-            r0, r1 = float(fr_lo[on].min()), float(fr_hi[on].max())
-            if rows and rows[-1][1] == float(a) and abs(rows[-1][2] - r0) <= _SAME_R and abs(rows[-1][3] - r1) <= _SAME_R:
-                rows[-1] = (rows[-1][0], float(b), min(rows[-1][2], r0), max(rows[-1][3], r1))  # one annulus
-            else:
-                rows.append((float(a), float(b), r0, r1))
+    for k in np.flatnonzero(used):
+        a, b, r0, r1 = float(levels[k]), float(levels[k + 1]), float(lo[k]), float(hi[k])
+        if rows and rows[-1][1] == a and abs(rows[-1][2] - r0) <= _SAME_R and abs(rows[-1][3] - r1) <= _SAME_R:
+            rows[-1] = (rows[-1][0], b, min(rows[-1][2], r0), max(rows[-1][3], r1))  # one annulus
+        else:
+            rows.append((a, b, r0, r1))
     return rows
 
 
