@@ -58,7 +58,7 @@ class Topology:
         faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
         self.vertex_count, self.face_count = int(vertex_count), len(faces)
         self.edges = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-        ordered = np.column_stack([self.edges.min(axis=1), self.edges.max(axis=1)])
+        ordered = np.column_stack([np.minimum(self.edges[:, 0], self.edges[:, 1]), np.maximum(self.edges[:, 0], self.edges[:, 1])])
         key = ordered[:, 0] * max(1, self.vertex_count) + ordered[:, 1]
         order = np.argsort(key)
         k = key[order]
@@ -70,7 +70,8 @@ class Topology:
         self.winding = bool(len(k)) and bool(np.all(self.edges[pairs[:, 0], 1] == self.edges[pairs[:, 1], 0]))
         adjacency = pairs // 3
         distinct = adjacency[:, 0] != adjacency[:, 1]
-        self.face_adjacency = np.sort(adjacency[distinct], axis=1)
+        adjacency = adjacency[distinct]
+        self.face_adjacency = np.column_stack([np.minimum(adjacency[:, 0], adjacency[:, 1]), np.maximum(adjacency[:, 0], adjacency[:, 1])])
         self.adjacency_edges = ordered[pairs[distinct, 0]]
         self.open_edges = ordered[order[start[counts == 1]]]
         self._labels: np.ndarray | None = None

@@ -277,18 +277,20 @@ def swept_soup(part: SweptPart, w: np.ndarray, length: float, lows: np.ndarray |
     # region's border edges (a parallel face beside a non-parallel one) already sweep
     silhouette = adj_edges[sign[adj[:, 0]] != sign[adj[:, 1]]]
     edges = np.vstack([silhouette, open_edges]) if len(open_edges) else silhouette
-    ev = v[edges[:, 1]] - v[edges[:, 0]]
-    scale = max(float(np.max(np.linalg.norm(ev, axis=1), initial=0.0)), 1e-300)
-    edges = edges[np.linalg.norm(np.cross(ev, w), axis=1) > 1e-12 * scale]
-    if lows is not None and highs is not None:
-        a, b = v[edges[:, 0]], v[edges[:, 1]]
+    a, b = v[edges[:, 0]], v[edges[:, 1]]
+    ev = b - a
+    sq = ev[:, 0] * ev[:, 0] + ev[:, 1] * ev[:, 1] + ev[:, 2] * ev[:, 2]  # np.linalg.norm's sum, in its order
+    scale = max(float(np.sqrt(np.max(sq, initial=0.0))), 1e-300)
+    keep = np.ones(len(edges), dtype=bool)
+    if lows is not None and highs is not None:  # the box test first: it leaves few edges to test for parallels
         shift = length * np.asarray(w, dtype=float)
         qlo = np.minimum(a, b) + np.minimum(shift, 0.0) - part.pad
         qhi = np.maximum(a, b) + np.maximum(shift, 0.0) + part.pad
-        keep = np.zeros(len(edges), dtype=bool)
+        keep[:] = False
         for lo, hi in zip(lows, highs, strict=True):
             keep |= np.all(qlo <= hi, axis=1) & np.all(qhi >= lo, axis=1)
-        edges = edges[keep]
+    idx = np.flatnonzero(keep)
+    edges = edges[idx[np.linalg.norm(np.cross(ev[idx], w), axis=1) > 1e-12 * scale]]
     used, local = np.unique(edges, return_inverse=True)
     local = local.reshape(-1, 2)
     n = len(used)
