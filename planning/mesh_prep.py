@@ -111,8 +111,7 @@ def prepare_topology(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trime
     welded = trimesh.Trimesh(vertices[index], inverse[faces], process=False)
     # trimesh's nondegenerate_faces(height) & unique_faces(), from the arrays at hand
     tri = vertices[index][inverse[faces]]
-    keep = trimesh.triangles.nondegenerate(tri, areas=trimesh.triangles.area(crosses=trimesh.triangles.cross(tri)),
-                                           height=scale * 1e-12)
+    keep = _nondegenerate(tri, scale * 1e-12)
     first = np.zeros(len(faces), dtype=bool)
     first[trimesh.grouping.unique_rows(np.sort(inverse[faces], axis=1))[0]] = True
     keep &= first
@@ -190,6 +189,22 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
+def _nondegenerate(tri: np.ndarray, height: float) -> np.ndarray:
+    """trimesh's `triangles.nondegenerate(tri, area(cross(tri)), height)`: both sides of each
+    triangle's 2-D oriented box longer than `height`, with the same arithmetic, without its
+    reductions over three-element rows."""
+    vec = tri[:, 1:, :] - tri[:, :2, :]
+    c = _cross(vec[:, 0], vec[:, 1])
+    areas = np.sqrt(c[:, 0] ** 2 + c[:, 1] ** 2 + c[:, 2] ** 2) / 2.0
+    box = np.zeros((len(tri), 2))
+    for k in (1, 2):
+        e = tri[:, k] - tri[:, 0]
+        length = (e[:, 0] ** 2 + e[:, 1] ** 2 + e[:, 2] ** 2) ** 0.5
+        nonzero = length > trimesh.tol.merge
+        box[:, k - 1][nonzero] = (areas[nonzero] * 2) / length[nonzero]
+    return (box > height).all(axis=1)
+
+
 def face_normals(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
     """Angle-weighted vertex normals and unit face normals of `mesh`, computed from its
     faces with trimesh's own functions (what `vertex_normals` and `face_normals` give for a
@@ -257,7 +272,7 @@ def _volume(mesh: trimesh.Trimesh) -> float:
     tetrahedra its faces span with the origin (what trimesh's mass properties give, without
     the inertia it also computes)."""
     tri = np.asarray(mesh.vertices)[np.asarray(mesh.faces)]
-    return float(np.einsum("ij,ij->", tri[:, 0], np.cross(tri[:, 1], tri[:, 2]))) / 6.0
+    return float(np.einsum("ij,ij->", tri[:, 0], _cross(tri[:, 1], tri[:, 2]))) / 6.0
 
 
 def _unique_rows(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -213,8 +213,11 @@ class SweptPart:
         """Vertices, face normals, face adjacency, the edges between adjacent faces and the open
         edges (what `swept_soup` reads)."""
         t = self.topo
-        return (self.vertices, np.asarray(self.mesh.face_normals), t.face_adjacency, t.adjacency_edges,
-                t.open_edges.reshape(-1, 2))
+        unit, valid = trimesh.triangles.normals(self.tri)  # what `mesh.face_normals` gives, without its cache checks
+        normals = unit if valid.all() else np.zeros((len(self.tri), 3))
+        if not valid.all():
+            normals[valid] = unit
+        return self.vertices, normals, t.face_adjacency, t.adjacency_edges, t.open_edges.reshape(-1, 2)
 
 
 def overlap(a: SweptPart, b: SweptPart) -> bool:
