@@ -11,10 +11,14 @@ of its own radial profile; so each moving part is replaced by its revolution hul
 coaxial annuli that contains every position the part takes while it turns; `revolution_hull`)
 and that hull is swept straight along the axis with the exact translation test
 (`planning.sweep`). The thread's partner part is checked outside the thread's major diameter
-only: inside it the declared thread is the contact (the cylinder of that diameter is cut out
-of the partner with manifold3d). So a nut leaves a bolt towards its free end and not through
-its head, a washer or clamp in the way blocks it, and a nut held by a part placed over it is
-trapped. What this cannot see is a thread that is modelled wrongly (pitches that do not
+only: inside it the declared thread is the contact. The cut is made on the hull, not on the
+partner: the moving part's profile is cut to radii beyond that diameter before it is revolved
+(`clipped_hull`), which is exact because a translation along the axis maps the cylinder onto
+itself (the sweep of the hull less the cylinder is the sweep of the hull, less the cylinder),
+and that hull is tested against the partner's own shrunk triangles that reach out as far as
+the hull comes in (`outside_part`; the others lie inside the cylinder). So a nut leaves a bolt
+towards its free end and not through its head, a washer or clamp in the way blocks it, and a
+nut held by a part placed over it is trapped. What this cannot see is a thread that is modelled wrongly (pitches that do not
 match): that is the design's declaration to make.
 """
 
