@@ -202,7 +202,7 @@ def _nondegenerate(tri: np.ndarray, height: float) -> np.ndarray:
         length = (e[:, 0] ** 2 + e[:, 1] ** 2 + e[:, 2] ** 2) ** 0.5
         nonzero = length > trimesh.tol.merge
         box[:, k - 1][nonzero] = (areas[nonzero] * 2) / length[nonzero]
-    return (box > height).all(axis=1)
+    return np.asarray((box > height).all(axis=1))
 
 
 def face_normals(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:

@@ -246,8 +246,8 @@ def check_screw(checker: FeasibilityChecker, base: frozenset[str], moving: froze
     for sense in (1.0, -1.0):
         d = tuple(float(c) * sense + 0.0 for c in axis)
         hit: set[str] = set()
-        for hull, against in hulls:
-            found, n = sweep_hits(hull, against, tuple(-c for c in d), start=True)  # type: ignore[arg-type]
+        for swept, against in hulls:
+            found, n = sweep_hits(swept, against, tuple(-c for c in d), start=True)  # type: ignore[arg-type]
             checker._queries += n
             hit |= set(found)
         if hit:
