@@ -156,7 +156,9 @@ def clipped_hull(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray, ra
 def axis_distance(tri: np.ndarray, origin: np.ndarray, axis: np.ndarray) -> np.ndarray:
     """Each triangle's smallest distance [m] from the axis line (n x 3 x 3 -> n): the distance
     from the axis point to the triangle projected onto a plane across the axis (0 where the
-    projection holds it), so every point of the triangle is at least that far out."""
+    projection holds it), so every point of the triangle is at least that far out. A triangle
+    that projects onto a segment through the axis point's line counts as holding it (0: a
+    lower bound still)."""
     frame = _frame(axis)
     p = (tri - origin) @ frame[:, :2]  # n x 3 x 2: coordinates across the axis
     a, b, c = p[:, 0], p[:, 1], p[:, 2]
@@ -237,7 +239,7 @@ def check_screw(checker: FeasibilityChecker, base: frozenset[str], moving: froze
         if len(outer.faces):
             clipped.append(SweptPart.of(checker._shrunk(outer), outer))
     if clipped:  # every point of the clipped hulls is at least `near` from the axis
-        near = min(float(axis_distance(c.tri, origin, axis).min()) for c in clipped)
+        near = min(float(axis_distance(c.tri, origin, axis).min()) for c in clipped) * (1 - 1e-9)  # past rounding
         outside = {b: o for b in order if b in partners and (o := outside_part(checker._parts[b], origin, axis, near)) is not None}
         hulls += [(c, outside) for c in clipped if outside]
     blocked: list[str] = []
