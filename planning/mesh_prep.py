@@ -58,7 +58,7 @@ class Topology:
         faces = np.asarray(faces, dtype=np.int64).reshape(-1, 3)
         self.vertex_count, self.face_count = int(vertex_count), len(faces)
         self.edges = faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-        ordered = np.column_stack([self.edges.min(axis=1), self.edges.max(axis=1)])
+        ordered = np.column_stack([np.minimum(self.edges[:, 0], self.edges[:, 1]), np.maximum(self.edges[:, 0], self.edges[:, 1])])
         key = ordered[:, 0] * max(1, self.vertex_count) + ordered[:, 1]
         order = np.argsort(key)
         k = key[order]
@@ -70,7 +70,8 @@ class Topology:
         self.winding = bool(len(k)) and bool(np.all(self.edges[pairs[:, 0], 1] == self.edges[pairs[:, 1], 0]))
         adjacency = pairs // 3
         distinct = adjacency[:, 0] != adjacency[:, 1]
-        self.face_adjacency = np.sort(adjacency[distinct], axis=1)
+        adjacency = adjacency[distinct]
+        self.face_adjacency = np.column_stack([np.minimum(adjacency[:, 0], adjacency[:, 1]), np.maximum(adjacency[:, 0], adjacency[:, 1])])
         self.adjacency_edges = ordered[pairs[distinct, 0]]
         self.open_edges = ordered[order[start[counts == 1]]]
         self._labels: np.ndarray | None = None
@@ -110,8 +111,7 @@ def prepare_topology(mesh: trimesh.Trimesh, part: str, file: str) -> tuple[trime
     welded = trimesh.Trimesh(vertices[index], inverse[faces], process=False)
     # trimesh's nondegenerate_faces(height) & unique_faces(), from the arrays at hand
     tri = vertices[index][inverse[faces]]
-    keep = trimesh.triangles.nondegenerate(tri, areas=trimesh.triangles.area(crosses=trimesh.triangles.cross(tri)),
-                                           height=scale * 1e-12)
+    keep = _nondegenerate(tri, scale * 1e-12)
     first = np.zeros(len(faces), dtype=bool)
     first[trimesh.grouping.unique_rows(np.sort(inverse[faces], axis=1))[0]] = True
     keep &= first
@@ -189,6 +189,22 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
+def _nondegenerate(tri: np.ndarray, height: float) -> np.ndarray:
+    """trimesh's `triangles.nondegenerate(tri, area(cross(tri)), height)`: both sides of each
+    triangle's 2-D oriented box longer than `height`, with the same arithmetic, without its
+    reductions over three-element rows."""
+    vec = tri[:, 1:, :] - tri[:, :2, :]
+    c = _cross(vec[:, 0], vec[:, 1])
+    areas = np.sqrt(c[:, 0] ** 2 + c[:, 1] ** 2 + c[:, 2] ** 2) / 2.0
+    box = np.zeros((len(tri), 2))
+    for k in (1, 2):
+        e = tri[:, k] - tri[:, 0]
+        length = (e[:, 0] ** 2 + e[:, 1] ** 2 + e[:, 2] ** 2) ** 0.5
+        nonzero = length > trimesh.tol.merge
+        box[:, k - 1][nonzero] = (areas[nonzero] * 2) / length[nonzero]
+    return np.asarray((box > height).all(axis=1))
+
+
 def face_normals(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
     """Angle-weighted vertex normals and unit face normals of `mesh`, computed from its
     faces with trimesh's own functions (what `vertex_normals` and `face_normals` give for a
@@ -225,19 +241,29 @@ def shrink(mesh: trimesh.Trimesh, offset: float, own_normals: bool = False) -> t
     faces = np.asarray(mesh.faces)
     cos = np.ones(len(v0))
     shortest = np.full(len(v0), np.inf)
+    corners = v0[faces]
     for k in range(3):
         np.minimum.at(cos, faces[:, k], np.einsum("ij,ij->i", vn[faces[:, k]], fn))
-        length = np.linalg.norm(v0[faces[:, (k + 1) % 3]] - v0[faces[:, k]], axis=1)
+        e = corners[:, (k + 1) % 3] - corners[:, k]
+        length = np.sqrt(e[:, 0] * e[:, 0] + e[:, 1] * e[:, 1] + e[:, 2] * e[:, 2])  # np.linalg.norm's sum, in its order
         np.minimum.at(shortest, faces[:, k], length)
         np.minimum.at(shortest, faces[:, (k + 1) % 3], length)
     step = np.minimum(offset / np.clip(cos, 0.25, 1.0), 0.45 * shortest)
+    todo = np.arange(len(faces))  # the faces whose vertices moved since they were last tested
     for _ in range(8):
-        v = v0 - step[:, None] * vn
-        tri = v[faces]
-        turned = np.einsum("ij,ij->i", _cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn) <= 0
-        if not np.any(turned):
+        if len(todo) == len(faces):
+            tri = (v0 - step[:, None] * vn)[faces]
+            turned = np.flatnonzero(np.einsum("ij,ij->i", _cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn) <= 0)
+        else:
+            f = faces[todo]
+            tri = v0[f] - step[f][:, :, None] * vn[f]
+            turned = todo[np.einsum("ij,ij->i", _cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), fn[todo]) <= 0]
+        if not len(turned):
             break
-        step[np.unique(faces[turned])] *= 0.5
+        moved = np.zeros(len(v0), dtype=bool)
+        moved[faces[turned]] = True
+        step[moved] *= 0.5
+        todo = np.flatnonzero(moved[faces].any(axis=1))  # a face none of whose vertices moved is as it was
     return trimesh.Trimesh(v0 - step[:, None] * vn, mesh.faces, process=False)
 
 
@@ -246,7 +272,7 @@ def _volume(mesh: trimesh.Trimesh) -> float:
     tetrahedra its faces span with the origin (what trimesh's mass properties give, without
     the inertia it also computes)."""
     tri = np.asarray(mesh.vertices)[np.asarray(mesh.faces)]
-    return float(np.einsum("ij,ij->", tri[:, 0], np.cross(tri[:, 1], tri[:, 2]))) / 6.0
+    return float(np.einsum("ij,ij->", tri[:, 0], _cross(tri[:, 1], tri[:, 2]))) / 6.0
 
 
 def _unique_rows(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

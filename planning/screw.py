@@ -11,16 +11,19 @@ of its own radial profile; so each moving part is replaced by its revolution hul
 coaxial annuli that contains every position the part takes while it turns; `revolution_hull`)
 and that hull is swept straight along the axis with the exact translation test
 (`planning.sweep`). The thread's partner part is checked outside the thread's major diameter
-only: inside it the declared thread is the contact (the cylinder of that diameter is cut out
-of the partner with manifold3d). So a nut leaves a bolt towards its free end and not through
-its head, a washer or clamp in the way blocks it, and a nut held by a part placed over it is
-trapped. What this cannot see is a thread that is modelled wrongly (pitches that do not
+only: inside it the declared thread is the contact. The cut is made on the hull, not on the
+partner: the moving part's profile is cut to radii beyond that diameter before it is revolved
+(`clipped_hull`), which is exact because a translation along the axis maps the cylinder onto
+itself (the sweep of the hull less the cylinder is the sweep of the hull, less the cylinder),
+and that hull is tested against the partner's own shrunk triangles that reach out as far as
+the hull comes in (`outside_part`; the others lie inside the cylinder). So a nut leaves a bolt
+towards its free end and not through its head, a washer or clamp in the way blocks it, and a
+nut held by a part placed over it is trapped. What this cannot see is a thread that is modelled wrongly (pitches that do not
 match): that is the design's declaration to make.
 """
 
 from __future__ import annotations
 
-import itertools
 from typing import TYPE_CHECKING
 
 import manifold3d as mf
@@ -67,6 +70,55 @@ def radial(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray) -> tuple
     return z, r
 
 
+def _profile(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray) -> list[tuple[float, float, float, float]]:
+    """The annuli (z0, z1, r0, r1) [m] of `revolution_hull`, in order along the axis."""
+    z, r = radial(mesh, origin, axis)
+    faces = np.asarray(mesh.faces)
+    fz_lo, fz_hi = z[faces].min(axis=1), z[faces].max(axis=1)
+    edge = np.linalg.norm(np.asarray(mesh.vertices)[faces] - np.asarray(mesh.vertices)[faces].mean(axis=1, keepdims=True), axis=2).max(axis=1)
+    fr_hi = r[faces].max(axis=1) / np.cos(np.pi / _SEGMENTS)
+    fr_lo = np.maximum(r[faces].min(axis=1) - edge, 0.0)
+    levels = np.unique(np.round(z, 9))
+    if len(levels) > _MAX_SLABS + 1:  # merge slabs (each merged one spans its parts: still contains them)
+        levels = np.unique(np.concatenate([levels[:: max(1, len(levels) // _MAX_SLABS)], levels[-1:]]))
+    # slab k = [levels[k], levels[k + 1]] holds the faces with fz_lo <= levels[k + 1] and fz_hi >= levels[k]
+    slabs = len(levels) - 1
+    first = np.maximum(np.searchsorted(levels, fz_lo, "left") - 1, 0)
+    last = np.minimum(np.searchsorted(levels, fz_hi, "right") - 1, slabs - 1)
+    span = np.maximum(last - first + 1, 0)
+    face = np.repeat(np.arange(len(faces)), span)
+    slab = first[face] + np.arange(len(face)) - np.repeat(np.cumsum(span) - span, span)
+    lo, hi = np.full(max(slabs, 0), np.inf), np.full(max(slabs, 0), -np.inf)
+    np.minimum.at(lo, slab, fr_lo[face])
+    np.maximum.at(hi, slab, fr_hi[face])
+    used = np.bincount(slab, minlength=max(slabs, 0)) > 0
+    rows: list[tuple[float, float, float, float]] = []
+    for k in np.flatnonzero(used):
+        a, b, r0, r1 = float(levels[k]), float(levels[k + 1]), float(lo[k]), float(hi[k])
+        if rows and rows[-1][1] == a and abs(rows[-1][2] - r0) <= _SAME_R and abs(rows[-1][3] - r1) <= _SAME_R:
+            rows[-1] = (rows[-1][0], b, min(rows[-1][2], r0), max(rows[-1][3], r1))  # one annulus
+        else:
+            rows.append((a, b, r0, r1))
+    return rows
+
+
+def _revolve(runs: list[list[tuple[float, float, float, float]]], origin: np.ndarray, axis: np.ndarray) -> trimesh.Trimesh:
+    """The solid of revolution about the axis of each run of annuli (one closed profile per
+    run, revolved once as a 96-gon circumscribing its radii), in the assembly frame [m]."""
+    contours = []
+    for rows in runs:
+        outer = [(r1, z) for a, b, _, r1 in rows for z in (a, b)]
+        inner = [(r0, z) for a, b, r0, _ in reversed(rows) for z in (b, a)]
+        contours.append(np.array(outer + inner, dtype=float))
+    if not contours:
+        return trimesh.Trimesh()
+    fill = getattr(mf, "FillRule", None)  # manifold3d 4 dropped it: Positive is then the only rule
+    profile = mf.CrossSection(contours, fill.Positive) if fill is not None else mf.CrossSection(contours)
+    out = _mesh(mf.Manifold.revolve(profile, _SEGMENTS))
+    out.apply_transform(np.block([[_frame(axis), origin[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+    return out
+
+
 def revolution_hull(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray) -> trimesh.Trimesh:
     """A solid of revolution about the axis that contains `mesh` turned by any angle [m].
 
@@ -77,43 +129,69 @@ def revolution_hull(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray)
     (manifold3d); more than 512 slabs are merged into wider ones. Its circle is a 96-gon
     circumscribing the true radius, so the hull contains the part.
     """
-    z, r = radial(mesh, origin, axis)
-    faces = np.asarray(mesh.faces)
-    fz_lo, fz_hi = z[faces].min(axis=1), z[faces].max(axis=1)
-    edge = np.linalg.norm(np.asarray(mesh.vertices)[faces] - np.asarray(mesh.vertices)[faces].mean(axis=1, keepdims=True), axis=2).max(axis=1)
-    fr_hi = r[faces].max(axis=1) / np.cos(np.pi / _SEGMENTS)
-    fr_lo = np.maximum(r[faces].min(axis=1) - edge, 0.0)
-    levels = np.unique(np.round(z, 9))
-    if len(levels) > _MAX_SLABS + 1:  # merge slabs (each merged one spans its parts: still contains them)
-        levels = np.unique(np.concatenate([levels[:: max(1, len(levels) // _MAX_SLABS)], levels[-1:]]))
-    rows: list[tuple[float, float, float, float]] = []
-    for a, b in itertools.pairwise(levels):
-        on = (fz_lo <= b) & (fz_hi >= a)
-        if np.any(on):
-            r0, r1 = float(fr_lo[on].min()), float(fr_hi[on].max())
-            if rows and rows[-1][1] == float(a) and abs(rows[-1][2] - r0) <= _SAME_R and abs(rows[-1][3] - r1) <= _SAME_R:
-                rows[-1] = (rows[-1][0], float(b), min(rows[-1][2], r0), max(rows[-1][3], r1))  # one annulus
-            else:
-                rows.append((float(a), float(b), r0, r1))
-    if not rows:
-        return trimesh.Trimesh()
-    outer = [(r1, z) for a, b, _, r1 in rows for z in (a, b)]
-    inner = [(r0, z) for a, b, r0, _ in reversed(rows) for z in (b, a)]
-    contour = [np.array(outer + inner, dtype=float)]
-    fill = getattr(mf, "FillRule", None)  # manifold3d 4 dropped it: Positive is then the only rule
-    profile = mf.CrossSection(contour, fill.Positive) if fill is not None else mf.CrossSection(contour)
-    out = _mesh(mf.Manifold.revolve(profile, _SEGMENTS))
-    out.apply_transform(np.block([[_frame(axis), origin[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
-    return out
+    rows = _profile(mesh, origin, axis)
+    return _revolve([rows] if rows else [], origin, axis)
 
 
-def outside_thread(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray, radius: float) -> trimesh.Trimesh:
-    """`mesh` less the infinite cylinder of `radius` [m] about the thread axis."""
-    length = 4.0 * float(np.linalg.norm(mesh.extents)) + 4.0 * float(np.linalg.norm(np.asarray(mesh.centroid) - origin))
-    cyl = mf.Manifold.cylinder(length, radius, radius, _SEGMENTS).translate((0.0, 0.0, -length / 2))
+def clip_rows(rows: list[tuple[float, float, float, float]], radius: float) -> list[list[tuple[float, float, float, float]]]:
+    """The annuli (z0, z1, r0, r1) [m] of a profile cut to radii >= `radius` [m], those wholly
+    inside it dropped, in runs of consecutive kept annuli (one closed profile each)."""
+    runs: list[list[tuple[float, float, float, float]]] = [[]]
+    for a, b, r0, r1 in rows:
+        if r1 <= radius:
+            runs.append([])  # the run is broken: its next annulus starts a new profile
+            continue
+        runs[-1].append((a, b, max(r0, radius), r1))
+    return [r for r in runs if r]
+
+
+def clipped_hull(mesh: trimesh.Trimesh, origin: np.ndarray, axis: np.ndarray, radius: float) -> trimesh.Trimesh:
+    """`revolution_hull` less the infinite cylinder of `radius` [m] about the axis (`clip_rows`).
+    Translating along the axis maps the cylinder onto itself, so this hull swept along the axis
+    is the full hull's sweep less the cylinder: testing it against a part is testing the full
+    hull against that part outside the cylinder."""
+    return _revolve(clip_rows(_profile(mesh, origin, axis), radius), origin, axis)
+
+
+def axis_distance(tri: np.ndarray, origin: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Each triangle's smallest distance [m] from the axis line (n x 3 x 3 -> n): the distance
+    from the axis point to the triangle projected onto a plane across the axis (0 where the
+    projection holds it), so every point of the triangle is at least that far out. A triangle
+    that projects onto a segment through the axis point's line counts as holding it (0: a
+    lower bound still)."""
     frame = _frame(axis)
-    cyl = cyl.transform(np.column_stack([frame, origin]))
-    return _mesh(_solid(mesh) - cyl)
+    p = (tri - origin) @ frame[:, :2]  # n x 3 x 2: coordinates across the axis
+    a, b, c = p[:, 0], p[:, 1], p[:, 2]
+
+    def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+        return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
+
+    s1, s2, s3 = cross(b - a, -a), cross(c - b, -b), cross(a - c, -c)
+    holds = ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
+
+    def seg(u: np.ndarray, v: np.ndarray) -> np.ndarray:  # distance from 0 to segment u-v
+        d = v - u
+        t = np.clip(-np.einsum("ij,ij->i", u, d) / np.maximum(np.einsum("ij,ij->i", d, d), 1e-300), 0.0, 1.0)
+        return np.linalg.norm(u + t[:, None] * d, axis=1)
+
+    return np.where(holds, 0.0, np.minimum(np.minimum(seg(a, b), seg(b, c)), seg(c, a)))
+
+
+def outside_part(part: SweptPart, origin: np.ndarray, axis: np.ndarray, radius: float) -> SweptPart | None:
+    """The triangles of `part` that reach out to `radius` [m] from the axis or beyond, as a
+    part of its own (None: none do). A triangle whose vertices are all nearer lies wholly
+    inside the cylinder of that radius (a convex solid), and so does every closed piece of
+    `part` made only of such triangles: what lies outside the cylinder meets only the kept
+    triangles, and a closed piece wholly outside it is kept whole (its one-vertex segment
+    test, `planning.sweep`, still sees it)."""
+    rel = part.vertices - origin
+    r = np.linalg.norm(rel - np.outer(rel @ axis, axis), axis=1)
+    keep = r[part.faces].max(axis=1) >= radius
+    if not np.any(keep):
+        return None
+    faces = part.faces[keep]
+    used, inverse = np.unique(faces, return_inverse=True)
+    return SweptPart.of(trimesh.Trimesh(part.vertices[used], inverse.reshape(-1, 3), process=False))
 
 
 def major_radius(checker: FeasibilityChecker, joint: Joint, origin: np.ndarray, axis: np.ndarray) -> float:
@@ -145,33 +223,37 @@ def check_screw(checker: FeasibilityChecker, base: frozenset[str], moving: froze
         why = f"{mv}: threaded joints {', '.join(t.id for t in threads)} are not coaxial: cannot be unscrewed together"
         return JoinResult(base, moving, False, None, [why], {}, (), "screw")
     partners = {p for t in threads for p in t.parts if p in base}
-    radius = max(major_radius(checker, t, origin, axis) for t in threads)
-    hulls = {}
+    cut = max(major_radius(checker, t, origin, axis) for t in threads) * (1 + 1e-3) + checker.tolerance_m
+    order = [b for b in [*checker._ids, *checker._obstacles] if b not in moving and (b in base or b in checker._obstacles)]
+    rest = {b: checker._parts[b] for b in order if b not in partners}
+    # the full hull against everything but the thread's partners; against those, the hull
+    # less the cylinder of the thread's major radius (inside it the thread is the contact)
+    hulls: list[tuple[SweptPart, dict[str, SweptPart]]] = []
+    clipped: list[SweptPart] = []
     for m in sorted(moving):
-        hull = revolution_hull(checker._meshes[m], origin, axis)
-        hulls[m] = SweptPart.of(checker._shrunk(hull), hull)
-    against: dict[str, SweptPart] = {}
-    for b in [*checker._ids, *checker._obstacles]:
-        if b in moving or (b not in base and b not in checker._obstacles):
-            continue
-        if b in partners:
-            cut = outside_thread(checker._meshes[b], origin, axis, radius * (1 + 1e-3) + checker.tolerance_m)
-            if len(cut.faces):
-                against[b] = SweptPart.of(checker._shrunk(cut), cut)
-        else:
-            against[b] = checker._parts[b]
+        rows = _profile(checker._meshes[m], origin, axis)
+        if rest and rows:
+            hull = _revolve([rows], origin, axis)
+            hulls.append((SweptPart.of(checker._shrunk(hull), hull), rest))
+        outer = _revolve(clip_rows(rows, cut), origin, axis)
+        if len(outer.faces):
+            clipped.append(SweptPart.of(checker._shrunk(outer), outer))
+    if clipped:  # every point of the clipped hulls is at least `near` from the axis
+        near = min(float(axis_distance(c.tri, origin, axis).min()) for c in clipped) * (1 - 1e-9)  # past rounding
+        outside = {b: o for b in order if b in partners and (o := outside_part(checker._parts[b], origin, axis, near)) is not None}
+        hulls += [(c, outside) for c in clipped if outside]
     blocked: list[str] = []
     blockers: dict[str, tuple[str, ...]] = {}
     free: list[Vec] = []
     for sense in (1.0, -1.0):
         d = tuple(float(c) * sense + 0.0 for c in axis)
         hit: set[str] = set()
-        for hull in hulls.values():
-            found, n = sweep_hits(hull, against, tuple(-c for c in d), start=True)  # type: ignore[arg-type]
+        for swept, against in hulls:
+            found, n = sweep_hits(swept, against, tuple(-c for c in d), start=True)  # type: ignore[arg-type]
             checker._queries += n
             hit |= set(found)
         if hit:
-            names = tuple(p for p in against if p in hit)
+            names = tuple(p for p in order if p in hit)
             blockers[direction_name(d)] = names  # type: ignore[arg-type]
             blocked.append(f"{mv} screwed in along {direction_name(d)}: blocked by {', '.join(names)}")  # type: ignore[arg-type]
         else:
