@@ -3,7 +3,9 @@
 A join puts `moving` onto `base`; it is feasible when `moving` can be removed from the
 assembled pose to infinity without penetrating `base` (the insertion is that motion
 reversed). Candidate motions, in this order: both senses of the axes of the design joints
-between the two sides, then -z, +z, -x, +x, -y, +y (straight translations); a join made by a
+between the two sides, then -z, +z, -x, +x, -y, +y, then (exact method) the directions of the
+contacts' local free cone (`planning.free_cone`: a dovetail at 30 deg, a slanted bore), all
+straight translations; a join made by a
 threaded joint is removed only by unscrewing along the thread's axis (both senses tried),
 never by a straight pull. Every candidate is checked and every free one reported
 (`JoinResult.free_directions`); `direction` is the first free one.
@@ -35,6 +37,7 @@ import trimesh
 
 from fcm.design import Design, Joint
 from planning.feasibility_paper import PaperSweeps, inside
+from planning.free_cone import SAME_ANGLE, FreeCone
 from planning.liaison import placed_meshes
 from planning.mesh_prep import MeshIssue, Topology, shrink
 from planning.part_shapes import PartShapes
@@ -50,6 +53,9 @@ AXES: tuple[tuple[str, Vec], ...] = (
 DEFAULT_TOLERANCE_RATIO = 1e-3
 """Default penetration tolerance: this fraction of the smallest part's bbox diagonal."""
 Method = Literal["exact", "paper"]
+CONTACT_GAP_RATIO = 10.0
+"""Faces closer than this many tolerances count as contacts for the free cone (by default
+1 % of the smallest part's bbox diagonal, the liaison graph's default contact tolerance)."""
 SANE_SIZE = (5e-4, 10.0)
 """Bounding-box diagonals [m] outside which a part's size suggests the wrong design units."""
 
@@ -64,6 +70,8 @@ class FeasibilityOptions:
     tolerance: penetration below this [design units] is not a collision; default 0.1 % of
         the smallest part's bbox diagonal.
     joint_axes / axes: which candidate directions to try.
+    cone: also try the contacts' free-cone directions (`planning.free_cone`; exact method
+        only): faces within `CONTACT_GAP_RATIO` x tolerance count as contacts.
     """
 
     method: Method = "exact"
@@ -72,6 +80,7 @@ class FeasibilityOptions:
     tolerance: float | None = None
     joint_axes: bool = True
     axes: bool = True
+    cone: bool = True
 
 
 @dataclass(frozen=True)
@@ -152,6 +161,8 @@ class FeasibilityChecker:
         self.tolerance_m = DEFAULT_TOLERANCE_RATIO * min(self._diag.values()) if opt_tol is None \
             else float(opt_tol) * design.unit_scale
         self._obstacles = dict(obstacles or {})
+        self._cone = FreeCone(meshes, CONTACT_GAP_RATIO * self.tolerance_m) \
+            if self.options.cone and self.options.method == "exact" else None
         every = {**meshes, **self._obstacles}
         self._paper: PaperSweeps | None = None
         self._topo: dict[str, Topology] = {}
@@ -215,7 +226,17 @@ class FeasibilityChecker:
         for d in out:
             if not any(d[0] * u[0] + d[1] * u[1] + d[2] * u[2] > 1 - 1e-9 for u in unique):
                 unique.append(d)
-        return unique
+        return unique + self.cone_directions(base, moving, unique)
+
+    def cone_directions(self, base: frozenset[str], moving: frozenset[str], known: list[Vec]) -> list[Vec]:
+        """The join's free-cone candidates (`planning.free_cone`) not within its `SAME_ANGLE`
+        of a direction in `known`, as insertion directions; empty for the paper method and for
+        a join made by a threaded joint."""
+        if self._cone is None or any(j.thread is not None for j in self.joints_between(base, moving)):
+            return []  # a threaded join is only ever unscrewed (planning.screw)
+        same = math.cos(SAME_ANGLE)
+        return [d for d in self._cone.insertions(base, moving)
+                if not any(d[0] * u[0] + d[1] * u[1] + d[2] * u[2] > same for u in known)]
 
     def step(self, parts: frozenset[str]) -> float:
         """The paper method's translation step [m] for a join involving `parts`."""
@@ -356,6 +377,10 @@ class FeasibilityChecker:
                     break
             if not acc & base:
                 return True
+        if self._cone is not None:  # every axis blocked: the cone's directions decide
+            known = [_unit(tuple(-c for c in a)) for a in cands]  # type: ignore[arg-type]
+            cone = self.cone_directions(_members(base, order), movers, known)
+            return any(not self.sweep(_members(base, order), movers, d) for d in cone)
         return False
 
     def check(self, base_parts: frozenset[str] | set[str], moving_parts: frozenset[str] | set[str]) -> JoinResult:
