@@ -212,8 +212,9 @@ class FeasibilityChecker:
         return [j for j in self.design.joints
                 if (j.parts[0] in base and j.parts[1] in moving) or (j.parts[0] in moving and j.parts[1] in base)]
 
-    def directions(self, base: frozenset[str], moving: frozenset[str]) -> list[Vec]:
-        """Candidate insertion directions for a join, joint axes first, duplicates removed."""
+    def directions(self, base: frozenset[str], moving: frozenset[str], cone: bool = True) -> list[Vec]:
+        """Candidate insertion directions for a join, joint axes first, then the coordinate
+        axes, then (with `cone`) the free cone's (`cone_directions`), duplicates removed."""
         out: list[Vec] = []
         if self.options.joint_axes:
             for j in self.joints_between(base, moving):
@@ -226,7 +227,7 @@ class FeasibilityChecker:
         for d in out:
             if not any(d[0] * u[0] + d[1] * u[1] + d[2] * u[2] > 1 - 1e-9 for u in unique):
                 unique.append(d)
-        return unique + self.cone_directions(base, moving, unique)
+        return unique + (self.cone_directions(base, moving, unique) if cone else [])
 
     def cone_directions(self, base: frozenset[str], moving: frozenset[str], known: list[Vec]) -> list[Vec]:
         """The join's free-cone candidates (`planning.free_cone`) not within its `SAME_ANGLE`

@@ -15,7 +15,7 @@ from typing import Any
 import pytest
 from feas_corpus.make_corpus import CASES, build
 from feas_corpus.oracle import Oracle
-from feas_corpus.truth import TRUTH, free_directions, vec
+from feas_corpus.truth import TRUTH, cone_part, cone_right, free_directions, vec
 
 from fcm.loaders import load_design
 from planning.analysis import SequenceOptions, analyse_sequences
@@ -60,12 +60,16 @@ def _mismatches(checker: FeasibilityChecker, name: str, directions: bool) -> lis
     bad = []
     for j in TRUTH[name]["joins"]:
         base, moving = frozenset(j["base"]), frozenset(j["moving"])
-        feasible, free = free_directions(checker, base, moving)
+        feasible, free = free_directions(checker, base, moving, j)
         what = f"{'+'.join(j['base'])} <- {'+'.join(j['moving'])}"
         if feasible != j["feasible"]:
             bad.append(f"{what}: {'false feasible' if feasible else 'false infeasible'}")
         elif directions and free != [vec(d) for d in j["free_directions"]]:
             bad.append(f"{what}: free {free}, expected {[vec(d) for d in j['free_directions']]}")
+        elif directions and not cone_right(checker, j):
+            cands, cone_free = cone_part(checker, j)
+            bad.append(f"{what}: free-cone candidates {[vec(d) for d in cands]} (free {[vec(d) for d in cone_free]}), "
+                       f"expected {[vec(d) for d in j.get('cone_candidates', [])]} (free {[vec(d) for d in j.get('cone_free', [])]})")
     return bad
 
 
@@ -87,7 +91,8 @@ def test_sequence_counts(corpus: dict[str, Path], name: str) -> None:
     assert (a.count, a.feasible_count) == (TRUTH[name]["count"], TRUTH[name]["feasible_count"])
 
 
-LIVE = ["tslot", "peg_hole", "closed_box", "thin_walls", "interlock", "l_bracket", "nut_bolt"]
+LIVE = ["tslot", "peg_hole", "closed_box", "thin_walls", "interlock", "l_bracket", "nut_bolt", "dovetail_30",
+        "slanted_bore", "wedge_pocket"]
 
 
 @pytest.mark.parametrize("name", LIVE)
@@ -98,8 +103,10 @@ def test_cache_is_the_oracle(corpus: dict[str, Path], name: str) -> None:
     assert (truth["step_m"], truth["threshold_m3"]) == (spec.step, spec.threshold)
     oracle = Oracle(corpus[name], spec.step, spec.threshold)
     for j in truth["joins"]:
-        live = oracle.join(frozenset(j["base"]), frozenset(j["moving"]), screw_motion=False)
+        live = oracle.join(frozenset(j["base"]), frozenset(j["moving"]), screw_motion=False,
+                           extra=[tuple(d) for d in j.get("cone_candidates", [])])
         assert (live["candidates"], live["free"]) == (j["candidates"], j["free"]), (name, j["base"], j["moving"])
+        assert live.get("cone_free", []) == j.get("cone_free", []), (name, j["base"], j["moving"])
     if name == "nut_bolt":  # the cached screw verdicts: right hand free; the left hand jams at once
         assert [j["screw"] for j in truth["joins"]] == [[[0.0, 0.0, -1.0]], [[0.0, 0.0, 1.0]]]
         for sign in (1.0, -1.0):
@@ -119,7 +126,7 @@ def test_corpus_ground_truth_summary() -> None:
 
 
 SYNTHETIC = ["nut_bolt", "tslot", "spigot_stack", "l_bracket", "peg_hole", "closed_box", "ring_shaft", "thin_walls",
-             "sliding_trays", "tray_stack", "gears", "interlock"]
+             "sliding_trays", "tray_stack", "gears", "interlock", "dovetail_30", "slanted_bore", "wedge_pocket"]
 
 
 @pytest.mark.parametrize("name", SYNTHETIC)

@@ -2,6 +2,12 @@
 this file (slow: minutes). Every AND edge of each case's AND/OR graph is decided.
 
     python tests/planning/feas_corpus/ground_truth.py [CASE ...]
+    python tests/planning/feas_corpus/ground_truth.py --cone [CASE ...]
+
+Non-axis directions: which ones are asked about is what the checker's free cone proposes
+(`FeasibilityChecker.cone_directions`, cached here as `cone_candidates`, so a change in the
+proposals shows in the tests); whether each is free is the oracle's verdict (`cone_free`).
+`--cone` recomputes only that part of the cached cases (seconds; the full run takes minutes).
 
 Per case: the oracle's step [m] and threshold [m^3], the joins (base, moving, candidate
 insertion directions, the free ones by translation and by screw motion, feasible), the
@@ -16,6 +22,7 @@ import math
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -46,14 +53,29 @@ def graph_of(design_file: Path) -> nx.Graph:
     return g
 
 
+def proposals(design_file: Path) -> Callable[[frozenset[str], frozenset[str]], list[Any]]:
+    """The checker's free-cone candidates of a join (insertion directions), or none when the
+    design does not load (the oracle reads it raw)."""
+    from planning.feasibility import FeasibilityChecker
+
+    try:
+        checker = FeasibilityChecker(load_design(design_file), design_file)
+    except Exception as exc:  # e.g. a field the fcm does not know yet
+        print(f"{design_file}: no free-cone proposals ({exc})", file=sys.stderr)
+        return lambda b, m: []
+    return lambda b, m: checker.cone_directions(b, m, checker.directions(b, m, cone=False))
+
+
 def case_truth(name: str, design_file: Path) -> dict[str, Any]:
     spec = CASES[name]
     t = time.perf_counter()
     oracle = Oracle(design_file, spec.step, spec.threshold)
     and_or = AndOrGraph(graph_of(design_file))
+    cone = proposals(design_file)
     joins = {}
     for b, m in and_or.and_edges():
-        joins[b, m] = oracle.join(and_or.set_of(b), and_or.set_of(m))
+        base, moving = and_or.set_of(b), and_or.set_of(m)
+        joins[b, m] = oracle.join(base, moving, extra=cone(base, moving))
     feasible = and_or.count_feasible(lambda b, m: joins[b, m]["feasible"])
     return {"step_m": spec.step, "thinnest": spec.thin, "threshold_m3": spec.threshold,
             "parts": list(and_or.parts), "count": and_or.count(), "feasible_count": feasible,
@@ -62,8 +84,34 @@ def case_truth(name: str, design_file: Path) -> dict[str, Any]:
             "seconds": round(time.perf_counter() - t, 1)}
 
 
+def cone_truth(name: str, design_file: Path, cached: dict[str, Any]) -> dict[str, Any]:
+    """`cached` with its joins' free-cone part (re)computed: the axis candidates' verdicts
+    are kept as they are; `feasible` and `feasible_count` follow the new verdicts."""
+    spec = CASES[name]
+    oracle = Oracle(design_file, spec.step, spec.threshold)
+    cone = proposals(design_file)
+    and_or = AndOrGraph(graph_of(design_file))
+    verdict = {}
+    for j in cached["joins"]:
+        base, moving = frozenset(j["base"]), frozenset(j["moving"])
+        j.pop("cone_candidates", None), j.pop("cone_free", None)
+        extra = cone(base, moving)
+        if extra:
+            live = oracle.join(base, moving, screw_motion=False, extra=extra)
+            j["cone_candidates"], j["cone_free"] = live["cone_candidates"], live["cone_free"]
+        j["feasible"] = bool(j["free_directions"]) or bool(j.get("cone_free"))
+        verdict[and_or.mask_of(base), and_or.mask_of(moving)] = j["feasible"]
+    cached["feasible_count"] = and_or.count_feasible(lambda b, m: verdict[b, m])
+    return cached
+
+
 def main(names: list[str]) -> None:
     data: dict[str, Any] = json.loads(OUT.read_text()) if OUT.is_file() else {}
+    from fcm.paths import allow_outside_paths
+
+    allow_outside_paths()  # the real cases name meshes in ../shared/testdata
+    only_cone = names[:1] == ["--cone"]
+    names = names[1:] if only_cone else names
     with tempfile.TemporaryDirectory() as tmp:
         for name in names or list(CASES):
             try:
@@ -71,7 +119,7 @@ def main(names: list[str]) -> None:
             except BaseException as exc:  # pytest.skip when ../shared/testdata is absent
                 print(f"{name}: skipped ({exc})", file=sys.stderr)
                 continue
-            data[name] = case_truth(name, path)
+            data[name] = cone_truth(name, path, data[name]) if only_cone and name in data else case_truth(name, path)
             d = data[name]
             print(f"{name}: {len(d['joins'])} joins, {sum(j['feasible'] for j in d['joins'])} feasible, "
                   f"{d['feasible_count']}/{d['count']} sequences, {d['booleans']} booleans, {d['seconds']} s", flush=True)

@@ -25,6 +25,7 @@ sys.path[:0] = [str(HERE.parents[2]), str(HERE.parent)]
 
 from sequence_fixtures import beam_design, pegs_design  # noqa: E402
 
+from feas_corpus import cone_shapes  # noqa: E402
 from feas_corpus.shapes import (  # noqa: E402
     Solid,
     cube_c,
@@ -192,6 +193,26 @@ def interlock(folder: Path) -> Path:
                    [_j("A", "B", [0.0, 1.0, 0.0], "prismatic"), _j("B", "C", Z_DOWN), _j("A", "C", Z_DOWN)])
 
 
+def _cone_case(folder: Path, name: str, make: Callable[[], tuple[Solid, Solid, list[Any]]]) -> Path:
+    """A base and a moving part (`feas_corpus.cone_shapes`) joined without a joint axis: the
+    candidates are the coordinate axes and what the contacts' free cone proposes."""
+    base, moving, _ = make()
+    return _design(folder, name, {"base": base, "moving": moving},
+                   [("base", "base", _pose()), ("moving", "moving", _pose())], [_j("base", "moving")])
+
+
+def dovetail_30(folder: Path) -> Path:
+    return _cone_case(folder, "dovetail slide at 30 deg", cone_shapes.dovetail_30)
+
+
+def slanted_bore(folder: Path) -> Path:
+    return _cone_case(folder, "block in a 45 deg slanted bore", cone_shapes.slanted_bore)
+
+
+def wedge_pocket(folder: Path) -> Path:
+    return _cone_case(folder, "wedge in a V pocket", cone_shapes.wedge_pocket)
+
+
 def _real(make: Callable[[Path], Path]) -> Callable[[Path], Path]:
     def build(folder: Path) -> Path:
         folder.mkdir(parents=True, exist_ok=True)
@@ -225,6 +246,9 @@ CASES: dict[str, Case] = {
     "industreal_round": Case(_real(lambda f: pegs_design(f, "round")), 0.0005, "peg 8 mm, tray walls about 3 mm"),
     "industreal_rectangular": Case(_real(lambda f: pegs_design(f, "rectangular")), 0.0005, "peg 7 mm, tray walls about 3 mm"),
     "asap_beam": Case(_real(beam_design), 0.002, "beams 12.7 mm thick", 1e-9),
+    "dovetail_30": Case(dovetail_30, 0.0005, "dovetail lips 4 mm (free only along 30 deg)"),
+    "slanted_bore": Case(slanted_bore, 0.0005, "bore walls about 5 mm (free only along 45 deg)"),
+    "wedge_pocket": Case(wedge_pocket, 0.0005, "wedge tip and pocket ends (free only between 20 and 70 deg)"),
 }
 
 

@@ -24,7 +24,9 @@ so that no point within reach of the other part (its radius about the axis bound
 axial range in play) moves by more than h per step.
 
 Candidate insertion directions of a join: both senses of the axes of the design joints
-between the two sides, then -z, +z, -x, +x, -y, +y, duplicates removed (first kept).
+between the two sides, then -z, +z, -x, +x, -y, +y, duplicates removed (first kept); and any
+further directions a caller asks about (`join(..., extra=...)`: the checker's free-cone
+proposals, judged here by the same sweep of exact overlap volumes).
 """
 
 from __future__ import annotations
@@ -238,10 +240,13 @@ class Oracle:
         return free
 
     # -- joins -------------------------------------------------------------------------
-    def join(self, base: frozenset[str], moving: frozenset[str], screw_motion: bool = True) -> dict[str, Any]:
+    def join(self, base: frozenset[str], moving: frozenset[str], screw_motion: bool = True,
+             extra: list[Vec] | tuple[Vec, ...] = ()) -> dict[str, Any]:
         """Verdict of joining `moving` onto `base`: candidates, the free insertion directions
         by straight translation (`free`) and by screw motion (`screw`; not swept without
-        `screw_motion`), `feasible`."""
+        `screw_motion`), `feasible`. `extra`: more insertion directions (unit) to judge by
+        straight translation, whoever proposes them (the free-cone candidates): the free ones
+        are `cone_free`, and count for `feasible`."""
         cands = self.candidates(base, moving)
         pairs = [(m, b) for m in sorted(moving) for b in sorted(base)]
         free = [d for d in cands if all(self.pair_free(m, b, (-d[0] + 0.0, -d[1] + 0.0, -d[2] + 0.0)) for m, b in pairs)]
@@ -263,6 +268,11 @@ class Oracle:
                 if all(self.pair_screw_free(m, b, ax, o, pitch, sign) for m, b in pairs):  # type: ignore[arg-type]
                     screw.append(d)
         both = [d for d in cands if d in free or d in screw]
-        return {"base": sorted(base), "moving": sorted(moving), "candidates": [list(d) for d in cands],
-                "free": [list(d) for d in free], "screw": [list(d) for d in screw],
-                "free_directions": [list(d) for d in both], "feasible": bool(both)}
+        cone = [d for d in extra if all(self.pair_free(m, b, (-d[0] + 0.0, -d[1] + 0.0, -d[2] + 0.0)) for m, b in pairs)]
+        out = {"base": sorted(base), "moving": sorted(moving), "candidates": [list(d) for d in cands],
+               "free": [list(d) for d in free], "screw": [list(d) for d in screw],
+               "free_directions": [list(d) for d in both], "feasible": bool(both) or bool(cone)}
+        if extra:
+            out["cone_candidates"] = [list(d) for d in extra]
+            out["cone_free"] = [list(d) for d in cone]
+        return out

@@ -1,9 +1,18 @@
-"""The cached ground truth (ground_truth.json) and the adapter that reads a checker's
-answer for one join the same way in the tests and in bench/feasibility.py."""
+"""The cached ground truth (ground_truth.json) and the adapters that read a checker's
+answer for one join the same way in the tests and in bench/feasibility.py.
+
+Directions are compared in two parts. The axis candidates (joint axes and the coordinate
+axes, the join's cached `candidates`) exactly, in order, as before the free cone: the free
+ones among them must be the oracle's `free_directions`. The other directions a checker
+reports (the free cone's, `planning.free_cone`) are compared within `CONE_ANGLE`: the
+checker's proposals must be the cached `cone_candidates` and the free ones among them the
+oracle's `cone_free`, each matched to one within that angle, in order.
+"""
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -11,6 +20,8 @@ from planning.feasibility import FeasibilityChecker
 
 Vec = tuple[float, float, float]
 TRUTH: dict[str, Any] = json.loads((Path(__file__).parent / "ground_truth.json").read_text(encoding="utf-8"))
+CONE_ANGLE = 1e-4
+"""Non-axis directions within this angle [rad] of each other are the same direction."""
 
 
 def vec(d: Any) -> Vec:
@@ -18,12 +29,37 @@ def vec(d: Any) -> Vec:
     return (round(float(d[0]), 6) + 0.0, round(float(d[1]), 6) + 0.0, round(float(d[2]), 6) + 0.0)
 
 
-def free_directions(checker: FeasibilityChecker, base: frozenset[str], moving: frozenset[str]) -> tuple[bool, list[Vec]]:
-    """(feasible, every free insertion direction among the candidates, in candidate order) of
-    a join: `JoinResult.free_directions` when the checker reports it, else every candidate
-    `checker.sweep` finds free."""
+def same_directions(got: list[Any], want: list[Any], angle: float = CONE_ANGLE) -> bool:
+    """Whether two lists of unit directions are the same, in order, each within `angle`."""
+    return len(got) == len(want) and all(
+        sum(float(a) * float(b) for a, b in zip(g, w, strict=True)) >= math.cos(angle) for g, w in zip(got, want, strict=True))
+
+
+def free_directions(checker: FeasibilityChecker, base: frozenset[str], moving: frozenset[str],
+                    join: dict[str, Any] | None = None) -> tuple[bool, list[Vec]]:
+    """(feasible, the free insertion directions among the axis candidates, in candidate
+    order) of a join: `JoinResult.free_directions` (every candidate `checker.sweep` finds
+    free where the result has none), keeping those among the cached join's `candidates`."""
     r = checker.check(base, moving)
     got = getattr(r, "free_directions", None)
     if got is None:
         got = [d for d in checker.directions(base, moving) if not checker.sweep(base, moving, d)]
-    return bool(r.feasible), [vec(d) for d in got]
+    axes = {vec(d) for d in join["candidates"]} if join is not None else None
+    return bool(r.feasible), [vec(d) for d in got if axes is None or vec(d) in axes]
+
+
+def cone_part(checker: FeasibilityChecker, join: dict[str, Any]) -> tuple[list[Vec], list[Vec]]:
+    """The checker's free-cone candidates of a cached join (those not among its axis
+    candidates) and the free ones among them (`JoinResult.free_directions`)."""
+    base, moving = frozenset(join["base"]), frozenset(join["moving"])
+    axes = {vec(d) for d in join["candidates"]}
+    cands = [d for d in checker.directions(base, moving) if vec(d) not in axes]
+    free = [d for d in checker.check(base, moving).free_directions if vec(d) not in axes]
+    return cands, free
+
+
+def cone_right(checker: FeasibilityChecker, join: dict[str, Any]) -> bool:
+    """Whether the checker proposes the cached free-cone candidates and finds free exactly
+    the oracle's free ones among them (both within `CONE_ANGLE`, in order)."""
+    cands, free = cone_part(checker, join)
+    return same_directions(cands, join.get("cone_candidates", [])) and same_directions(free, join.get("cone_free", []))
