@@ -8,7 +8,10 @@ truth (ground_truth.json, computed by the independent oracle), in one run:
 
 Per case and method: wall time [s] and CPU time [s] of this process (checker set-up and all
 joins; mesh files parsed before), collision queries, joins whose
-verdict is right, joins whose full set of free insertion directions is right. Then the 4x4
+verdict is right, joins whose free insertion directions among the axis candidates are right
+(`directions_ok`, compared exactly as before the free cone) and joins whose free-cone part is
+right (`cone_ok`: the proposals and the oracle's verdicts on them, within 1e-4 rad; the paper
+and fine methods propose none, so they miss it wherever the cone has a direction). Then the 4x4
 grid of 0.1 m cubes: wall and CPU time [s] and peak memory [MB] of `aaplan sequences` in
 a subprocess (skip with --no-grid; it takes minutes today). The grid goal compares CPU time,
 as the machine's cores are shared.
@@ -39,7 +42,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path[:0] = [str(ROOT), str(ROOT / "tests" / "planning")]
 
 from feas_corpus.make_corpus import CASES, build  # noqa: E402
-from feas_corpus.truth import TRUTH, free_directions, vec  # noqa: E402
+from feas_corpus.truth import TRUTH, cone_right, free_directions, vec  # noqa: E402
 
 from fcm.loaders import load_design  # noqa: E402
 from planning.feasibility import FeasibilityChecker, FeasibilityOptions  # noqa: E402
@@ -63,17 +66,18 @@ def run_method(path: Path, name: str, options: FeasibilityOptions) -> dict[str, 
     try:
         checker = FeasibilityChecker(load_design(path), path, options)
     except Exception as exc:  # the current fcm rejects the nut's `thread`
-        return {"error": f"{type(exc).__name__}: {str(exc)[:160]}", "verdicts_ok": 0, "directions_ok": 0,
+        return {"error": f"{type(exc).__name__}: {str(exc)[:160]}", "verdicts_ok": 0, "directions_ok": 0, "cone_ok": 0,
                 "joins": len(TRUTH[name]["joins"]), "seconds": round(time.perf_counter() - t, 3),
                 "cpu_s": round(time.process_time() - cpu, 3), "queries": 0}
-    verdicts = directions = 0
+    verdicts = directions = cone = 0
     for j in TRUTH[name]["joins"]:
-        feasible, free = free_directions(checker, frozenset(j["base"]), frozenset(j["moving"]))
+        feasible, free = free_directions(checker, frozenset(j["base"]), frozenset(j["moving"]), j)
         verdicts += feasible == j["feasible"]
         directions += feasible == j["feasible"] and free == [vec(d) for d in j["free_directions"]]
+        cone += cone_right(checker, j)
     return {"seconds": round(time.perf_counter() - t, 3), "cpu_s": round(time.process_time() - cpu, 3),
             "queries": checker.queries,
-            "joins": len(TRUTH[name]["joins"]), "verdicts_ok": verdicts, "directions_ok": directions}
+            "joins": len(TRUTH[name]["joins"]), "verdicts_ok": verdicts, "directions_ok": directions, "cone_ok": cone}
 
 
 def warm(path: Path) -> None:
@@ -147,7 +151,7 @@ def main() -> int:
                 row["fine"] = {"substeps": fine.substeps, **run_method(path, name, fine)}
             except Exception as exc:
                 row["fine"] = {"error": f"{type(exc).__name__}: {str(exc)[:160]}", "seconds": 0.0, "cpu_s": 0.0, "queries": 0,
-                               "joins": len(TRUTH[name]["joins"]), "verdicts_ok": 0, "directions_ok": 0}
+                               "joins": len(TRUTH[name]["joins"]), "verdicts_ok": 0, "directions_ok": 0, "cone_ok": 0}
             cases[name] = row
             print(name, json.dumps(row), file=log, flush=True)
         grid_row: dict[str, Any] = {"skipped": "--no-grid"} if args.no_grid else grid(Path(tmp), args.grid_timeout, args.grid)
@@ -161,7 +165,7 @@ def main() -> int:
     joins = total("default", "joins")
     metrics: dict[str, Any] = {"cases": cases, "grid": grid_row, "joins": joins,
                **{f"{m}_{k}": round(total(m, k), 3) for m in ("default", "paper", "fine")
-                  for k in ("seconds", "cpu_s", "queries", "verdicts_ok", "directions_ok")}}
+                  for k in ("seconds", "cpu_s", "queries", "verdicts_ok", "directions_ok", "cone_ok")}}
     pct = {m: round(100.0 * total(m, "directions_ok") / joins, 1) if joins else None for m in ("default", "paper", "fine")}
     metrics["directions_correct_pct"] = pct
     anchors = {"paper_seconds": metrics["paper_seconds"], "paper_directions_correct_pct": pct["paper"],
@@ -171,7 +175,7 @@ def main() -> int:
     gm: float | None = grid_row.get("peak_mb")
     goals = {
         "default_100pct_correct": bool(joins) and total("default", "directions_ok") == joins
-        and total("default", "verdicts_ok") == joins,
+        and total("default", "verdicts_ok") == joins and total("default", "cone_ok") == joins,
         "default_time_le_3x_paper": metrics["default_seconds"] <= 3.0 * metrics["paper_seconds"],
         "default_10x_faster_than_fine": metrics["default_seconds"] * 10.0 <= metrics["fine_seconds"],
         "default_cpu_le_3x_paper": metrics["default_cpu_s"] <= 3.0 * metrics["paper_cpu_s"],

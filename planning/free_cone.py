@@ -41,8 +41,12 @@ IN_CONE = 1e-7
 """A direction r is in the cone when r . n >= -IN_CONE for every contact normal n."""
 MAX_NORMALS = 96
 """Distinct contact normals kept per join (greedy, spread out, when there are more)."""
-CHUNK = 20_000
+CHUNK = 100_000
 """Triangle pairs tested at once (bounds the memory of the contact search)."""
+FIRST_PAIRS = 32
+"""Triangle pairs per base plane tested first for overlap (one overlapping pair is enough)."""
+GROUP_ROWS = 256
+"""Planes of the moving part paired with the base's at once (then the cone is checked)."""
 CLUSTER = 30.0
 """Base faces whose normals round alike on a grid of 1/CLUSTER (about 2 deg) count as one
 contact normal (the first found; flat faces keep their exact normal): a tessellated
@@ -60,16 +64,16 @@ class _Planes:
     """A mesh's triangles grouped by plane (normal and offset rounded): per group its unit
     normal, members, bounding box and the range of its vertices' heights over any plane."""
 
-    def __init__(self, mesh: trimesh.Trimesh, sel: np.ndarray, gap: float) -> None:
-        self.tri = np.asarray(mesh.triangles)[sel]
-        self.normals = np.asarray(mesh.face_normals)[sel]
+    def __init__(self, mesh: trimesh.Trimesh, gap: float) -> None:
+        self.tri = np.asarray(mesh.triangles)
+        self.normals = np.asarray(mesh.face_normals)
         off = np.einsum("ij,ij->i", self.normals, self.tri[:, 0])
         key = np.column_stack([np.round(self.normals, 5), np.round(off / max(gap, 1e-12))])
-        _, label = np.unique(key, axis=0, return_inverse=True)
-        label = label.ravel()
-        order = np.argsort(label, kind="stable")
-        starts = np.flatnonzero(np.r_[True, np.diff(label[order]) != 0])
+        order = np.lexsort(key.T[::-1])  # triangles of one plane together, planes in a stable order
+        starts = np.flatnonzero(np.r_[True, np.any(key[order][1:] != key[order][:-1], axis=1)])
         self.members = np.split(order, starts[1:])
+        self.flat, self.start = order, starts
+        self.size = np.diff(np.r_[starts, len(order)])
         first = np.asarray([m[0] for m in self.members], dtype=int)
         self.n = self.normals[first]
         self.tlo, self.thi = self.tri.min(axis=1), self.tri.max(axis=1)
@@ -79,18 +83,45 @@ class _Planes:
         """Groups whose normals are within about 1/CLUSTER rad of each other share a cluster."""
 
 
-def _group_pairs(a: _Planes, b: _Planes, gap: float) -> tuple[np.ndarray, np.ndarray]:
-    """Plane groups (i of a, j of b) that may touch: opposed normals within `OPPOSED_DEG`,
-    boxes within `gap`, and a's box within `gap` of b's plane (box corners: conservative)."""
-    opposed = a.n @ b.n.T < -math.cos(math.radians(OPPOSED_DEG))
+def _expand(a: _Planes, b: _Planes, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every triangle pair (i of a, j of b) of the group pairs (x[k], y[k]), and each pair's
+    b group."""
+    sa, sb = a.size[x], b.size[y]
+    t = sa * sb
+    k = np.repeat(np.arange(len(x)), t)
+    e = np.arange(int(t.sum())) - np.repeat(np.cumsum(t) - t, t)
+    return a.flat[a.start[x[k]] + e // sb[k]], b.flat[b.start[y[k]] + e % sb[k]], y[k]
+
+
+def _groups_touching(a: _Planes, b: _Planes, i: np.ndarray, j: np.ndarray, g: np.ndarray, gap: float) -> np.ndarray:
+    """The b groups g[k] of which some triangle pair (i[k], j[k]) overlaps in projection:
+    first at most `FIRST_PAIRS` pairs per group (one is enough), then the rest of the groups
+    not found that way."""
+    by = np.argsort(g, kind="stable")
+    starts = np.flatnonzero(np.r_[True, np.diff(g[by]) != 0]) if len(g) else np.zeros(0, dtype=int)
+    rank = np.empty(len(g), dtype=int)
+    rank[by] = np.arange(len(g)) - np.repeat(starts, np.diff(np.r_[starts, len(g)]))
+    first = rank < FIRST_PAIRS
+    hit = first.copy()
+    hit[first] = _projections_overlap(a.tri[i[first]], b.tri[j[first]], b.normals[j[first]], 1e-3 * gap)
+    found = np.unique(g[hit])
+    rest = ~first & ~np.isin(g, found)
+    hit[rest] = _projections_overlap(a.tri[i[rest]], b.tri[j[rest]], b.normals[j[rest]], 1e-3 * gap)
+    return np.unique(g[hit])
+
+
+def _group_pairs(a: _Planes, b: _Planes, rows: np.ndarray, cols: np.ndarray, gap: float) -> tuple[np.ndarray, np.ndarray]:
+    """Plane groups (i among a's `rows`, j among b's `cols`) that may touch: opposed normals
+    within `OPPOSED_DEG`, boxes within `gap`, and a's box within `gap` of b's plane."""
+    opposed = a.n[rows] @ b.n[cols].T < -math.cos(math.radians(OPPOSED_DEG))
     i, j = np.nonzero(opposed)
+    i, j = rows[i], cols[j]
     ok = np.all(a.lo[i] <= b.hi[j] + gap, axis=1) & np.all(b.lo[j] <= a.hi[i] + gap, axis=1)
     i, j = i[ok], j[ok]
-    corners = np.stack([np.where(np.asarray([(c >> k) & 1 for k in range(3)], dtype=bool), a.hi[i], a.lo[i])
-                        for c in range(8)], axis=1)  # k x 8 x 3
-    p = b.tri[[m[0] for m in (b.members[x] for x in j)], 0] if len(j) else np.zeros((0, 3))
-    h = np.einsum("kcj,kj->kc", corners - p[:, None, :], b.n[j]) if len(j) else np.zeros((0, 8))
-    ok = (h.min(axis=1) <= gap) & (h.max(axis=1) >= -gap)
+    centre, half = 0.5 * (a.lo[i] + a.hi[i]), 0.5 * (a.hi[i] - a.lo[i])
+    h = np.einsum("kj,kj->k", centre - b.tri[b.flat[b.start[j]], 0], b.n[j])
+    reach = np.einsum("kj,kj->k", half, np.abs(b.n[j]))  # the box's half-extent along the normal
+    ok = (h - reach <= gap) & (h + reach >= -gap)
     return i[ok], j[ok]
 
 
@@ -120,7 +151,8 @@ def _projections_overlap(ta: np.ndarray, tb: np.ndarray, n: np.ndarray, eps: flo
     return ok
 
 
-def contact_normals(moving: trimesh.Trimesh, base: trimesh.Trimesh, gap: float) -> np.ndarray:
+def contact_normals(moving: trimesh.Trimesh, base: trimesh.Trimesh, gap: float,
+                    planes: tuple[_Planes, _Planes] | None = None) -> np.ndarray:
     """Distinct outward normals (k x 3, unit) of the faces of `base` in contact with `moving`
     within `gap` [m] (both meshes placed, closed and wound outward; see the module docstring).
     Triangles are grouped by plane first; each plane of `base` is in contact as soon as one
@@ -131,61 +163,37 @@ def contact_normals(moving: trimesh.Trimesh, base: trimesh.Trimesh, gap: float) 
     if np.any(lo > hi):
         return np.zeros((0, 3))
 
-    def near(m: trimesh.Trimesh) -> np.ndarray:
-        t = np.asarray(m.triangles)
-        return np.flatnonzero(np.all(t.min(axis=1) <= hi, axis=1) & np.all(t.max(axis=1) >= lo, axis=1))
+    a, b = planes if planes is not None else (_Planes(moving, gap), _Planes(base, gap))
 
-    sa, sb = near(moving), near(base)
-    if not len(sa) or not len(sb):
+    def near(p: _Planes) -> np.ndarray:
+        return np.flatnonzero(np.all(p.lo <= hi, axis=1) & np.all(p.hi >= lo, axis=1))
+
+    sa, cols = near(a), near(b)
+    if not len(sa) or not len(cols):
         return np.zeros((0, 3))
-    a, b = _Planes(moving, sa, gap), _Planes(base, sb, gap)
-    gi, gj = _group_pairs(a, b, gap)
     found: dict[int, int] = {}  # cluster of base normals -> the first group found in contact
-    ii: list[np.ndarray] = []
-    jj: list[np.ndarray] = []
-    gg: list[np.ndarray] = []
-    pending = 0
-
-    def flush() -> None:
-        if not ii:
-            return
-        i, j, g = np.concatenate(ii), np.concatenate(jj), np.concatenate(gg)
-        ii.clear(), jj.clear(), gg.clear()
-        ok = np.all(a.tlo[i] <= b.thi[j] + gap, axis=1) & np.all(b.tlo[j] <= a.thi[i] + gap, axis=1)
-        i, j, g = i[ok], j[ok], g[ok]
-        ta, tb = a.tri[i], b.tri[j]
-        ok = _slab_meets(ta, b.normals[j], tb[:, 0], gap) & _slab_meets(tb, a.normals[i], ta[:, 0], gap)
-        ok[ok] = _projections_overlap(ta[ok], tb[ok], b.normals[j[ok]], 1e-3 * gap)
-        for x in np.unique(g[ok]):
-            found.setdefault(int(b.cluster[x]), int(x))
-
-    cl = b.cluster[gj]  # round robin over the normal clusters: the most varied normals first
-    rank = np.zeros(len(gj), dtype=int)
-    if len(gj):
-        by = np.argsort(cl, kind="stable")
-        starts = np.flatnonzero(np.r_[True, np.diff(cl[by]) != 0])
-        rank[by] = np.arange(len(gj)) - np.repeat(starts, np.diff(np.r_[starts, len(gj)]))
-    order = np.lexsort((cl, rank))
-    seen = 0
-    for x, y in zip(gi[order], gj[order], strict=True):
-        if len(found) > seen:  # the cone is already {0}: more contacts cannot change that
-            seen = len(found)
-            if not cone_removals(b.n[list(found.values())]):
-                break
-        mb = b.members[y]
-        rows = max(1, CHUNK // len(mb))
-        for k in range(0, len(a.members[x]), rows):
-            if int(b.cluster[y]) in found:
-                break
-            ma = a.members[x][k:k + rows]
-            ii.append(np.repeat(ma, len(mb)))
-            jj.append(np.tile(mb, len(ma)))
-            gg.append(np.full(len(ma) * len(mb), y))
-            pending += len(ma) * len(mb)
-            if pending >= CHUNK:
-                flush()
-                pending = 0
-    flush()
+    spread = sa[np.argsort((np.arange(len(sa)) * 0.6180339887498949) % 1.0, kind="stable")]  # varied normals first
+    for rows in np.array_split(spread, max(1, math.ceil(len(spread) / GROUP_ROWS))):
+        gi, gj = _group_pairs(a, b, rows, cols, gap)
+        keep = ~np.isin(b.cluster[gj], list(found))
+        gi, gj = gi[keep], gj[keep]
+        work = np.cumsum(a.size[gi] * b.size[gj])
+        done = 0
+        while done < len(gi):
+            upto = max(done + 1, int(np.searchsorted(work, (work[done - 1] if done else 0) + CHUNK, side="right")))
+            x, y = gi[done:upto], gj[done:upto]
+            done = upto
+            keep = ~np.isin(b.cluster[y], list(found))
+            if not np.any(keep):
+                continue
+            i, j, g = _expand(a, b, x[keep], y[keep])
+            ok = np.all(a.tlo[i] <= b.thi[j] + gap, axis=1) & np.all(b.tlo[j] <= a.thi[i] + gap, axis=1)
+            i, j, g = i[ok], j[ok], g[ok]
+            ok = _slab_meets(a.tri[i], b.normals[j], b.tri[j, 0], gap) & _slab_meets(b.tri[j], a.normals[i], a.tri[i, 0], gap)
+            for z in _groups_touching(a, b, i[ok], j[ok], g[ok], gap):
+                found.setdefault(int(b.cluster[z]), int(z))
+        if found and not cone_removals(b.n[list(found.values())]):
+            break  # the cone is already {0}: more contacts cannot change that
     if not found:
         return np.zeros((0, 3))
     return _unit_rows(np.unique(np.round(b.n[sorted(found.values())], 6) + 0.0, axis=0))
@@ -272,6 +280,13 @@ class FreeCone:
         self._index: dict[tuple[float, float, float], int] = {}
         self._cands: dict[frozenset[int], list[Vec]] = {}
         self._near: dict[str, tuple[str, ...]] = {}
+        self._planes: dict[str, _Planes] = {}
+
+    def planes(self, part: str) -> _Planes:
+        """`part`'s triangles grouped by plane (once per part)."""
+        if part not in self._planes:
+            self._planes[part] = _Planes(self.meshes[part], self.gap)
+        return self._planes[part]
 
     def partners(self, part: str) -> tuple[str, ...]:
         """The other parts whose bounding boxes come within `gap` of `part`'s."""
@@ -295,7 +310,10 @@ class FreeCone:
         """Ids (into the normal table) of the outward normals of `base`'s faces touching `moving`."""
         key = (moving, base)
         if key not in self._pair:
-            self._pair[key] = self._ids(contact_normals(self.meshes[moving], self.meshes[base], self.gap))
+            a, b = self.meshes[moving], self.meshes[base]
+            near = np.all(a.bounds[0] <= b.bounds[1] + self.gap) and np.all(b.bounds[0] <= a.bounds[1] + self.gap)
+            self._pair[key] = self._ids(contact_normals(a, b, self.gap, (self.planes(moving), self.planes(base)))
+                                        if near else np.zeros((0, 3)))
         return self._pair[key]
 
     def normals(self, base: frozenset[str], moving: frozenset[str]) -> np.ndarray:

@@ -24,6 +24,20 @@ CONE_ANGLE = 1e-4
 """Non-axis directions within this angle [rad] of each other are the same direction."""
 
 
+_RESULTS: dict[tuple[int, frozenset[str], frozenset[str]], Any] = {}
+
+
+def _check(checker: FeasibilityChecker, base: frozenset[str], moving: frozenset[str]) -> Any:
+    """`checker.check(base, moving)`, once per checker and join (a screw test is not memoised
+    by the checker, and both adapters below read the same result)."""
+    key = (id(checker), base, moving)
+    if key not in _RESULTS:
+        if len(_RESULTS) > 10_000:
+            _RESULTS.clear()
+        _RESULTS[key] = (checker, checker.check(base, moving))  # the checker kept: its id stays its own
+    return _RESULTS[key][1]
+
+
 def vec(d: Any) -> Vec:
     """A direction rounded to 1e-6 (and -0.0 made 0.0), for comparison."""
     return (round(float(d[0]), 6) + 0.0, round(float(d[1]), 6) + 0.0, round(float(d[2]), 6) + 0.0)
@@ -40,7 +54,7 @@ def free_directions(checker: FeasibilityChecker, base: frozenset[str], moving: f
     """(feasible, the free insertion directions among the axis candidates, in candidate
     order) of a join: `JoinResult.free_directions` (every candidate `checker.sweep` finds
     free where the result has none), keeping those among the cached join's `candidates`."""
-    r = checker.check(base, moving)
+    r = _check(checker, base, moving)
     got = getattr(r, "free_directions", None)
     if got is None:
         got = [d for d in checker.directions(base, moving) if not checker.sweep(base, moving, d)]
@@ -54,7 +68,7 @@ def cone_part(checker: FeasibilityChecker, join: dict[str, Any]) -> tuple[list[V
     base, moving = frozenset(join["base"]), frozenset(join["moving"])
     axes = {vec(d) for d in join["candidates"]}
     cands = [d for d in checker.directions(base, moving) if vec(d) not in axes]
-    free = [d for d in checker.check(base, moving).free_directions if vec(d) not in axes]
+    free = [d for d in _check(checker, base, moving).free_directions if vec(d) not in axes]
     return cands, free
 
 
