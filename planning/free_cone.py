@@ -84,30 +84,28 @@ class _Planes:
 
 
 def _expand(a: _Planes, b: _Planes, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every triangle pair (i of a, j of b) of the group pairs (x[k], y[k]), and each pair's
-    b group."""
+    """Every triangle pair (i of a, j of b) of the group pairs (x[k], y[k]), and each one's k."""
     sa, sb = a.size[x], b.size[y]
     t = sa * sb
     k = np.repeat(np.arange(len(x)), t)
     e = np.arange(int(t.sum())) - np.repeat(np.cumsum(t) - t, t)
-    return a.flat[a.start[x[k]] + e // sb[k]], b.flat[b.start[y[k]] + e % sb[k]], y[k]
+    return a.flat[a.start[x[k]] + e // sb[k]], b.flat[b.start[y[k]] + e % sb[k]], k
 
 
-def _groups_touching(a: _Planes, b: _Planes, i: np.ndarray, j: np.ndarray, g: np.ndarray, gap: float) -> np.ndarray:
-    """The b groups g[k] of which some triangle pair (i[k], j[k]) overlaps in projection:
-    first at most `FIRST_PAIRS` pairs per group (one is enough), then the rest of the groups
-    not found that way."""
-    by = np.argsort(g, kind="stable")
-    starts = np.flatnonzero(np.r_[True, np.diff(g[by]) != 0]) if len(g) else np.zeros(0, dtype=int)
-    rank = np.empty(len(g), dtype=int)
-    rank[by] = np.arange(len(g)) - np.repeat(starts, np.diff(np.r_[starts, len(g)]))
+def _pairs_touching(a: _Planes, b: _Planes, i: np.ndarray, j: np.ndarray, k: np.ndarray, gap: float) -> np.ndarray:
+    """Which group pairs k[...] have a triangle pair (i, j) overlapping in projection: first
+    at most `FIRST_PAIRS` triangle pairs per group pair (one is enough), then the rest of
+    the group pairs not found that way. The distinct k found."""
+    by = np.argsort(k, kind="stable")
+    starts = np.flatnonzero(np.r_[True, np.diff(k[by]) != 0]) if len(k) else np.zeros(0, dtype=int)
+    rank = np.empty(len(k), dtype=int)
+    rank[by] = np.arange(len(k)) - np.repeat(starts, np.diff(np.r_[starts, len(k)]))
     first = rank < FIRST_PAIRS
     hit = first.copy()
     hit[first] = _projections_overlap(a.tri[i[first]], b.tri[j[first]], b.normals[j[first]], 1e-3 * gap)
-    found = np.unique(g[hit])
-    rest = ~first & ~np.isin(g, found)
+    rest = ~first & ~np.isin(k, k[hit])
     hit[rest] = _projections_overlap(a.tri[i[rest]], b.tri[j[rest]], b.normals[j[rest]], 1e-3 * gap)
-    return np.unique(g[hit])
+    return np.unique(k[hit])
 
 
 def _group_pairs(a: _Planes, b: _Planes, rows: np.ndarray, cols: np.ndarray, gap: float) -> tuple[np.ndarray, np.ndarray]:
@@ -154,49 +152,66 @@ def _projections_overlap(ta: np.ndarray, tb: np.ndarray, n: np.ndarray, eps: flo
 def contact_normals(moving: trimesh.Trimesh, base: trimesh.Trimesh, gap: float,
                     planes: tuple[_Planes, _Planes] | None = None) -> np.ndarray:
     """Distinct outward normals (k x 3, unit) of the faces of `base` in contact with `moving`
-    within `gap` [m] (both meshes placed, closed and wound outward; see the module docstring).
-    Triangles are grouped by plane first; each plane of `base` is in contact as soon as one
-    of its triangles is. The search stops once the normals found make the cone {0}: more
-    contacts cannot open it, so those normals are enough for every join with this pair."""
-    lo = np.maximum(moving.bounds[0], base.bounds[0]) - gap
-    hi = np.minimum(moving.bounds[1], base.bounds[1]) + gap
-    if np.any(lo > hi):
-        return np.zeros((0, 3))
+    within `gap` [m] (both meshes placed, closed and wound outward; see the module docstring)."""
+    return contacts(moving, base, gap, planes)[1]
 
-    a, b = planes if planes is not None else (_Planes(moving, gap), _Planes(base, gap))
+
+def contacts(a_mesh: trimesh.Trimesh, b_mesh: trimesh.Trimesh, gap: float,
+             planes: tuple[_Planes, _Planes] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The outward normals (k x 3, unit, distinct) of the faces of each mesh in contact with
+    the other within `gap` [m]: (a's, b's). Triangles are grouped by plane first; a plane is
+    in contact as soon as one of its triangles is, and a cluster of normals (`CLUSTER`) as
+    soon as one of its planes is. The search stops once each side's normals found make its
+    cone {0}: more contacts cannot open it, so those are enough for every join."""
+    none = (np.zeros((0, 3)), np.zeros((0, 3)))
+    lo = np.maximum(a_mesh.bounds[0], b_mesh.bounds[0]) - gap
+    hi = np.minimum(a_mesh.bounds[1], b_mesh.bounds[1]) + gap
+    if np.any(lo > hi):
+        return none
+    a, b = planes if planes is not None else (_Planes(a_mesh, gap), _Planes(b_mesh, gap))
 
     def near(p: _Planes) -> np.ndarray:
         return np.flatnonzero(np.all(p.lo <= hi, axis=1) & np.all(p.hi >= lo, axis=1))
 
-    sa, cols = near(a), near(b)
-    if not len(sa) or not len(cols):
-        return np.zeros((0, 3))
-    found: dict[int, int] = {}  # cluster of base normals -> the first group found in contact
-    spread = sa[np.argsort((np.arange(len(sa)) * 0.6180339887498949) % 1.0, kind="stable")]  # varied normals first
+    rows_all, cols = near(a), near(b)
+    if not len(rows_all) or not len(cols):
+        return none
+    fa: dict[int, int] = {}  # cluster of a's normals -> the first of its groups found in contact
+    fb: dict[int, int] = {}
+    open_a = open_b = True  # whether each side's cone is still more than {0}
+    spread = rows_all[np.argsort((np.arange(len(rows_all)) * 0.6180339887498949) % 1.0, kind="stable")]
     for rows in np.array_split(spread, max(1, math.ceil(len(spread) / GROUP_ROWS))):
         gi, gj = _group_pairs(a, b, rows, cols, gap)
-        keep = ~np.isin(b.cluster[gj], list(found))
-        gi, gj = gi[keep], gj[keep]
         work = np.cumsum(a.size[gi] * b.size[gj])
         done = 0
         while done < len(gi):
             upto = max(done + 1, int(np.searchsorted(work, (work[done - 1] if done else 0) + CHUNK, side="right")))
             x, y = gi[done:upto], gj[done:upto]
             done = upto
-            keep = ~np.isin(b.cluster[y], list(found))
+            new_a = open_a & ~np.isin(a.cluster[x], list(fa))
+            new_b = open_b & ~np.isin(b.cluster[y], list(fb))
+            keep = new_a | new_b
             if not np.any(keep):
                 continue
-            i, j, g = _expand(a, b, x[keep], y[keep])
+            x, y = x[keep], y[keep]
+            i, j, k = _expand(a, b, x, y)
             ok = np.all(a.tlo[i] <= b.thi[j] + gap, axis=1) & np.all(b.tlo[j] <= a.thi[i] + gap, axis=1)
-            i, j, g = i[ok], j[ok], g[ok]
+            i, j, k = i[ok], j[ok], k[ok]
             ok = _slab_meets(a.tri[i], b.normals[j], b.tri[j, 0], gap) & _slab_meets(b.tri[j], a.normals[i], a.tri[i, 0], gap)
-            for z in _groups_touching(a, b, i[ok], j[ok], g[ok], gap):
-                found.setdefault(int(b.cluster[z]), int(z))
-        if found and not cone_removals(b.n[list(found.values())]):
-            break  # the cone is already {0}: more contacts cannot change that
-    if not found:
-        return np.zeros((0, 3))
-    return _unit_rows(np.unique(np.round(b.n[sorted(found.values())], 6) + 0.0, axis=0))
+            for z in _pairs_touching(a, b, i[ok], j[ok], k[ok], gap):
+                fa.setdefault(int(a.cluster[x[z]]), int(x[z]))
+                fb.setdefault(int(b.cluster[y[z]]), int(y[z]))
+        open_a = open_a and not (fa and not cone_removals(a.n[list(fa.values())]))
+        open_b = open_b and not (fb and not cone_removals(b.n[list(fb.values())]))
+        if not open_a and not open_b:
+            break
+
+    def out(p: _Planes, found: dict[int, int]) -> np.ndarray:
+        if not found:
+            return np.zeros((0, 3))
+        return _unit_rows(np.unique(np.round(p.n[sorted(found.values())], 6) + 0.0, axis=0))
+
+    return out(a, fa), out(b, fb)
 
 
 def distinct(normals: np.ndarray, limit: int = 10**9) -> np.ndarray:
@@ -307,13 +322,15 @@ class FreeCone:
         return tuple(out)
 
     def pair(self, moving: str, base: str) -> tuple[int, ...]:
-        """Ids (into the normal table) of the outward normals of `base`'s faces touching `moving`."""
+        """Ids (into the normal table) of the outward normals of `base`'s faces touching `moving`
+        (both sides of a pair are found at once)."""
         key = (moving, base)
         if key not in self._pair:
             a, b = self.meshes[moving], self.meshes[base]
             near = np.all(a.bounds[0] <= b.bounds[1] + self.gap) and np.all(b.bounds[0] <= a.bounds[1] + self.gap)
-            self._pair[key] = self._ids(contact_normals(a, b, self.gap, (self.planes(moving), self.planes(base)))
-                                        if near else np.zeros((0, 3)))
+            na, nb = contacts(a, b, self.gap, (self.planes(moving), self.planes(base))) if near \
+                else (np.zeros((0, 3)), np.zeros((0, 3)))
+            self._pair[key], self._pair[(base, moving)] = self._ids(nb), self._ids(na)
         return self._pair[key]
 
     def normals(self, base: frozenset[str], moving: frozenset[str]) -> np.ndarray:
