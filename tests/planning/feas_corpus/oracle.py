@@ -9,8 +9,9 @@ the same pair's overlap in the assembled pose by more than `threshold` (default 
 1e-11 m^3). Justification, measured per case (ground_truth.json: `noise_max_mm3`, the
 largest excess in any sweep that ended free, and `blocked_min_mm3`, the smallest excess that
 blocked): every threshold in [noise, blocked) gives the same verdicts, and across the corpus
-noise <= 1e-5 mm^3 (7e-6 from the tessellated helix of the nut's screw motion, below 1e-12
-for sliding and coincident faces) while blocked >= 0.32 mm^3 (the nut's first straight step). The sweep of a pair runs over every step at
+noise <= 2e-3 mm^3 (1.9e-3 from coincident faces sliding at 30 deg, float32 STL vertices;
+7e-6 from the tessellated helix of the nut's screw motion, below 1e-12 for faces sliding
+along an axis) while blocked >= 0.32 mm^3 (the nut's first straight step). The sweep of a pair runs over every step at
 which the two translated bounding boxes overlap; the pair verdicts are exact per join
 because the moving side moves rigidly: the join is blocked along d iff some pair is, and
 every pair overlap lies inside the join's own sweep (until the moving side's bounding box
