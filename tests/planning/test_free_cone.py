@@ -171,3 +171,14 @@ def test_contact_normals_point_out_of_the_base_and_need_contact() -> None:
     assert n.round(9).tolist() == [[0.0, 0.0, 1.0]]  # the plate's top face, out of the plate
     assert contact_normals(plate, cube, 1e-4).round(9).tolist() == [[0.0, 0.0, -1.0]]
     assert len(contact_normals(lifted, plate, 1e-4)) == 0  # 1 mm apart, gap 0.1 mm
+
+
+@pytest.mark.parametrize("name", list(KNOWN))
+def test_dense_path_gives_the_same_verdict(cases: dict[str, Path], name: str) -> None:
+    """`feasible_masks` (the bit-mask path of dense AND/OR graphs) tries the cone's directions
+    once every axis is blocked, so its verdict is `check`'s."""
+    checker = FeasibilityChecker(load_design(cases[name]), cases[name])
+    order = ["base", "moving"]
+    assert checker.feasible_masks(0b01, 0b10, order) and checker.feasible_masks(0b10, 0b01, order)
+    off = FeasibilityChecker(load_design(cases[name]), cases[name], FeasibilityOptions(cone=False))
+    assert not off.feasible_masks(0b01, 0b10, order)
