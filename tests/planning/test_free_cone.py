@@ -25,8 +25,9 @@ from feas_corpus.oracle import AXES, Oracle
 
 from fcm.loaders import load_design
 from planning.cli import main
+from planning.contact_faces import contact_normals
 from planning.feasibility import FeasibilityChecker, FeasibilityOptions
-from planning.free_cone import MAX_CANDIDATES, cone_removals, contact_normals
+from planning.free_cone import MAX_CANDIDATES, cone_removals
 
 KNOWN = {"dovetail_30": cone_shapes.dovetail_30, "slanted_bore": cone_shapes.slanted_bore,
          "wedge_pocket": cone_shapes.wedge_pocket}
