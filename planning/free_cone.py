@@ -32,8 +32,9 @@ from planning.contact_faces import Planes, contacts, unit_rows
 Vec = tuple[float, float, float]
 SAME_ANGLE = 1e-3
 """Candidates closer than this angle [rad] (0.057 deg) to an earlier one are the same."""
-IN_CONE = 1e-7
-"""A direction r is in the cone when r . n >= -IN_CONE for every contact normal n."""
+IN_CONE = 1e-5
+"""A direction r is in the cone when r . n >= -IN_CONE for every contact normal n (normals are
+kept to 1e-6: a ray into a face by 1e-5 rad goes 1 um deep over 100 mm; the sweep judges)."""
 MAX_NORMALS = 96
 """Distinct contact normals kept per join (greedy, spread out, when there are more)."""
 MAX_CANDIDATES = 8
