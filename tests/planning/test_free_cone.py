@@ -183,3 +183,20 @@ def test_dense_path_gives_the_same_verdict(cases: dict[str, Path], name: str) ->
     assert checker.feasible_masks(0b01, 0b10, order) and checker.feasible_masks(0b10, 0b01, order)
     off = FeasibilityChecker(load_design(cases[name]), cases[name], FeasibilityOptions(cone=False))
     assert not off.feasible_masks(0b01, 0b10, order)
+
+
+@pytest.mark.parametrize("design", ["paper_profiles/design_v1.json", "paper_profiles/design_v2.json", "plate_stack/design.json"])
+def test_examples_are_the_same_with_and_without_the_cone(design: str) -> None:
+    """The paper's experiment and the plate stack do not change: same sequences counted
+    feasible, and every join the same free directions (their contact cones are spanned by
+    the axes, or are {0})."""
+    path = Path(__file__).resolve().parents[2] / "examples" / design
+    if not path.is_file():
+        pytest.skip(f"{path} absent")
+    from planning.analysis import SequenceOptions, analyse_sequences
+
+    runs = [analyse_sequences(load_design(path), SequenceOptions(check=FeasibilityOptions(cone=c)), limit=0, design_file=path)
+            for c in (True, False)]
+    assert runs[0].feasible_count == runs[1].feasible_count and runs[0].count == runs[1].count
+    on, off = ({k: (r.feasible, r.direction, r.free_directions) for k, r in run.results.items()} for run in runs)
+    assert on == off and len(on) > 0
