@@ -9,8 +9,9 @@ the same pair's overlap in the assembled pose by more than `threshold` (default 
 1e-11 m^3). Justification, measured per case (ground_truth.json: `noise_max_mm3`, the
 largest excess in any sweep that ended free, and `blocked_min_mm3`, the smallest excess that
 blocked): every threshold in [noise, blocked) gives the same verdicts, and across the corpus
-noise <= 1e-5 mm^3 (7e-6 from the tessellated helix of the nut's screw motion, below 1e-12
-for sliding and coincident faces) while blocked >= 0.32 mm^3 (the nut's first straight step). The sweep of a pair runs over every step at
+noise <= 2e-3 mm^3 (1.9e-3 from coincident faces sliding at 30 deg, float32 STL vertices;
+7e-6 from the tessellated helix of the nut's screw motion, below 1e-12 for faces sliding
+along an axis) while blocked >= 0.32 mm^3 (the nut's first straight step). The sweep of a pair runs over every step at
 which the two translated bounding boxes overlap; the pair verdicts are exact per join
 because the moving side moves rigidly: the join is blocked along d iff some pair is, and
 every pair overlap lies inside the join's own sweep (until the moving side's bounding box
@@ -24,7 +25,9 @@ so that no point within reach of the other part (its radius about the axis bound
 axial range in play) moves by more than h per step.
 
 Candidate insertion directions of a join: both senses of the axes of the design joints
-between the two sides, then -z, +z, -x, +x, -y, +y, duplicates removed (first kept).
+between the two sides, then -z, +z, -x, +x, -y, +y, duplicates removed (first kept); and any
+further directions a caller asks about (`join(..., extra=...)`: the checker's free-cone
+proposals, judged here by the same sweep of exact overlap volumes).
 """
 
 from __future__ import annotations
@@ -238,10 +241,13 @@ class Oracle:
         return free
 
     # -- joins -------------------------------------------------------------------------
-    def join(self, base: frozenset[str], moving: frozenset[str], screw_motion: bool = True) -> dict[str, Any]:
+    def join(self, base: frozenset[str], moving: frozenset[str], screw_motion: bool = True,
+             extra: list[Vec] | tuple[Vec, ...] = ()) -> dict[str, Any]:
         """Verdict of joining `moving` onto `base`: candidates, the free insertion directions
         by straight translation (`free`) and by screw motion (`screw`; not swept without
-        `screw_motion`), `feasible`."""
+        `screw_motion`), `feasible`. `extra`: more insertion directions (unit) to judge by
+        straight translation, whoever proposes them (the free-cone candidates): the free ones
+        are `cone_free`, and count for `feasible`."""
         cands = self.candidates(base, moving)
         pairs = [(m, b) for m in sorted(moving) for b in sorted(base)]
         free = [d for d in cands if all(self.pair_free(m, b, (-d[0] + 0.0, -d[1] + 0.0, -d[2] + 0.0)) for m, b in pairs)]
@@ -263,6 +269,11 @@ class Oracle:
                 if all(self.pair_screw_free(m, b, ax, o, pitch, sign) for m, b in pairs):  # type: ignore[arg-type]
                     screw.append(d)
         both = [d for d in cands if d in free or d in screw]
-        return {"base": sorted(base), "moving": sorted(moving), "candidates": [list(d) for d in cands],
-                "free": [list(d) for d in free], "screw": [list(d) for d in screw],
-                "free_directions": [list(d) for d in both], "feasible": bool(both)}
+        cone = [d for d in extra if all(self.pair_free(m, b, (-d[0] + 0.0, -d[1] + 0.0, -d[2] + 0.0)) for m, b in pairs)]
+        out = {"base": sorted(base), "moving": sorted(moving), "candidates": [list(d) for d in cands],
+               "free": [list(d) for d in free], "screw": [list(d) for d in screw],
+               "free_directions": [list(d) for d in both], "feasible": bool(both) or bool(cone)}
+        if extra:
+            out["cone_candidates"] = [list(d) for d in extra]
+            out["cone_free"] = [list(d) for d in cone]
+        return out
