@@ -3,12 +3,12 @@
 A join puts `moving` onto `base`; it is feasible when `moving` can be removed from the
 assembled pose to infinity without penetrating `base` (the insertion is that motion
 reversed). Candidate motions, in this order: both senses of the axes of the design joints
-between the two sides, then -z, +z, -x, +x, -y, +y, then (exact method) the directions of the
-contacts' local free cone (`planning.free_cone`: a dovetail at 30 deg, a slanted bore), all
-straight translations; a join made by a
-threaded joint is removed only by unscrewing along the thread's axis (both senses tried),
-never by a straight pull. Every candidate is checked and every free one reported
-(`JoinResult.free_directions`); `direction` is the first free one.
+between the two sides, then -z, +z, -x, +x, -y, +y, all
+straight translations; when every one of these is blocked (exact method), the directions of
+the contacts' local free cone (`planning.free_cone`: a dovetail at 30 deg, a slanted bore). A
+join made by a threaded joint is removed only by unscrewing along the thread's axis (both
+senses tried), never by a straight pull. Every candidate is checked and every free one
+reported (`JoinResult.free_directions`); `direction` is the first free one.
 
 Two methods (`FeasibilityOptions.method`):
 - `exact` (default): each moving part's swept volume along the whole removal is tested at once
@@ -212,9 +212,10 @@ class FeasibilityChecker:
         return [j for j in self.design.joints
                 if (j.parts[0] in base and j.parts[1] in moving) or (j.parts[0] in moving and j.parts[1] in base)]
 
-    def directions(self, base: frozenset[str], moving: frozenset[str], cone: bool = True) -> list[Vec]:
+    def directions(self, base: frozenset[str], moving: frozenset[str], cone: bool = False) -> list[Vec]:
         """Candidate insertion directions for a join, joint axes first, then the coordinate
-        axes, then (with `cone`) the free cone's (`cone_directions`), duplicates removed."""
+        axes, then (with `cone`) the free cone's (`cone_directions`), duplicates removed.
+        `check` and `feasible_masks` try the cone's only when every axis candidate is blocked."""
         out: list[Vec] = []
         if self.options.joint_axes:
             for j in self.joints_between(base, moving):
@@ -396,7 +397,8 @@ class FeasibilityChecker:
         blocked: list[str] = []
         blockers: dict[str, tuple[str, ...]] = {}
         free: list[Vec] = []
-        for d in self.directions(base, moving):
+        axes = self.directions(base, moving)
+        for d in axes:
             hits = self.sweep(base, moving, d)
             if not hits:
                 free.append(d)
@@ -405,4 +407,12 @@ class FeasibilityChecker:
                 continue
             blockers[direction_name(d)] = hits
             blocked.append(f"{mv} inserted along {direction_name(d)}: blocked by {', '.join(hits)}")
+        if not free:  # every axis blocked: the free cone's directions (exact method) are tried
+            for d in self.cone_directions(base, moving, axes):
+                hits = self.sweep(base, moving, d)
+                if not hits:
+                    free.append(d)
+                    continue
+                blockers[direction_name(d)] = hits
+                blocked.append(f"{mv} inserted along {direction_name(d)}: blocked by {', '.join(hits)}")
         return JoinResult(base, moving, bool(free), free[0] if free else None, blocked, blockers, tuple(free))

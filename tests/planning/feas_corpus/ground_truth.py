@@ -75,7 +75,10 @@ def case_truth(name: str, design_file: Path) -> dict[str, Any]:
     joins = {}
     for b, m in and_or.and_edges():
         base, moving = and_or.set_of(b), and_or.set_of(m)
-        joins[b, m] = oracle.join(base, moving, extra=cone(base, moving))
+        joins[b, m] = j = oracle.join(base, moving, extra=cone(base, moving))
+        if j["free_directions"]:  # an axis frees it: the checker searches no cone
+            j.pop("cone_candidates", None), j.pop("cone_free", None)
+            j["feasible"] = True
     feasible = and_or.count_feasible(lambda b, m: joins[b, m]["feasible"])
     return {"step_m": spec.step, "thinnest": spec.thin, "threshold_m3": spec.threshold,
             "parts": list(and_or.parts), "count": and_or.count(), "feasible_count": feasible,
@@ -95,7 +98,7 @@ def cone_truth(name: str, design_file: Path, cached: dict[str, Any]) -> dict[str
     for j in cached["joins"]:
         base, moving = frozenset(j["base"]), frozenset(j["moving"])
         j.pop("cone_candidates", None), j.pop("cone_free", None)
-        extra = cone(base, moving)
+        extra = [] if j["free_directions"] else cone(base, moving)  # the cone only when no axis frees it
         if extra:
             live = oracle.join(base, moving, screw_motion=False, extra=extra)
             j["cone_candidates"], j["cone_free"] = live["cone_candidates"], live["cone_free"]

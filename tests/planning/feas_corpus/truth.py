@@ -64,11 +64,16 @@ def free_directions(checker: FeasibilityChecker, base: frozenset[str], moving: f
 
 def cone_part(checker: FeasibilityChecker, join: dict[str, Any]) -> tuple[list[Vec], list[Vec]]:
     """The checker's free-cone candidates of a cached join (those not among its axis
-    candidates) and the free ones among them (`JoinResult.free_directions`)."""
+    candidates; none when an axis candidate is free, as the cone is then not searched) and
+    the free ones among them (`JoinResult.free_directions`)."""
     base, moving = frozenset(join["base"]), frozenset(join["moving"])
     axes = {vec(d) for d in join["candidates"]}
-    cands = [d for d in checker.directions(base, moving) if vec(d) not in axes]
-    free = [d for d in _check(checker, base, moving).free_directions if vec(d) not in axes]
+    result = _check(checker, base, moving).free_directions
+    free = [d for d in result if vec(d) not in axes]
+    if len(free) < len(result):  # an axis is free: the cone is not searched
+        return [], free
+    cands = [d for d in checker.cone_directions(base, moving, checker.directions(base, moving))
+             if vec(d) not in axes]
     return cands, free
 
 
