@@ -13,8 +13,14 @@ back; `go_home` plans to the home joints. Allowed contacts are the twin's: the d
 between parts present, a held part and the jig it leaves, and the gripper with a free part
 whose bounding box (grown by `grasp_tolerance`) holds the start or the goal TCP.
 
+At the end of every insertion or press (a `place`, `press` or `transfer`), a Robotiq 2F-85's
+fingers closed to the grasp width (the part's width along the TCP y at its pick) are tested
+against every part present but the held one (`planning.finger_clearance`): the twin's tool
+check allows a finger into a part, mates included, only within the design's tolerance.
+
 A failure is the planner's typed error (`Unreachable`, `StartInCollision`, `GoalInCollision`,
-`NoPlan`) with the operation and the move named, the words the twin would use:
+`NoPlan`, or `FingersCollide` for the closed fingers) with the operation and the move named,
+the words the twin would use:
 
     op10 fasten s_ab1 (join D = A+B, base A): move to 30 mm before the hole of s_ab1: ur_left:
     target (-0.0920, -0.0120, 0.7300) m unreachable: all 8 IK solutions within limits in
@@ -33,11 +39,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fcm.bop import BOP, Operation
-from fcm.cell import Cell
+from fcm.cell import Cell, Tool
 from fcm.design import Design
 from fcm.mesh import mesh_path, part_mesh
 from fcm.pose import Pose
 from planning.errors import CellSnapshot, PlanningInputError, ReachabilityError
+from planning.finger_clearance import FingerClearance, FingersCollide, is_2f85
 
 __all__ = ["CellSnapshot", "ReachOptions", "Reachability", "ReachabilityError", "check_reachability", "moves",
            "run_order", "step_name"]
@@ -107,6 +114,8 @@ class _Walk:
         self.loaded: set[str] = set()  # robots whose screwdriver holds a screw
         self._part_state = PartState
         self._bounds = {p.id: part_mesh(design, design_file, p).bounds for p in design.parts}
+        self.widths: dict[str, float | None] = {}  # held part -> closing width at its pick [m]
+        self._clearance: FingerClearance | None = None
 
     def state(self) -> CellState:
         from abilities.motion_planner import CellState
@@ -173,8 +182,33 @@ class _Walk:
             raise GoalInCollision(robot, tuple(float(v) for v in g), tuple(world.colliding_pairs(g)))
         self._moved(robot, list(joints))
 
+    def _gripper(self, robot: str) -> Tool | None:
+        """`robot`'s tool when it is a 2F-85 (the finger model's), else None."""
+        tid = self.cell.robot(robot).tool
+        tool = self.cell.tool(tid) if tid else None
+        return tool if tool is not None and is_2f85(tool.model, tool.kind, tool.mesh) else None
+
+    def clearance(self) -> FingerClearance:
+        if self._clearance is None:
+            self._clearance = FingerClearance(self.design, self.design_file)
+        return self._clearance
+
+    def fingers(self, robot: str, part: str) -> None:
+        """The closed fingers holding `part`, where `robot` is now, against the parts present."""
+        tool, width = self._gripper(robot), self.widths.get(part)
+        if tool is None or width is None:
+            return  # not a 2F-85, or the fingers' line misses the part (the twin's grasp check says so)
+        present = {k: p.pose.matrix() for k, p in self.parts.items() if k not in self.offset}
+        clashes = self.clearance().clashes(width, tool.tcp.matrix(), self._flange(robot).matrix(), present)
+        if clashes:
+            raise FingersCollide(robot, tool.id, part, clashes[0])
+
     def attach(self, part: str, robot: str) -> None:
         tool = self.cell.robot(robot).tool
+        gripper = self._gripper(robot)
+        if gripper is not None:
+            tcp = (self._flange(robot) * gripper.tcp).matrix()
+            self.widths[part] = self.clearance().width(part, self.parts[part].pose.matrix(), tcp)
         self.offset[part] = (robot, self._flange(robot).inverse() * self.parts[part].pose)
         self.parts[part] = self.parts[part].model_copy(update={"attached_to": tool or robot})
 
@@ -208,7 +242,8 @@ class _Walk:
 
 def moves(op: Operation) -> list[tuple[str, str, Any]]:
     """The moves of one operation's template: (kind, what, argument); kinds `free`,
-    `linear`, `home`, `attach`, `release`, `unload`."""
+    `linear`, `home`, `attach`, `release`, `unload`, and `fingers` (the closed fingers'
+    test at the end of an insertion, no move)."""
     prm = op.parameters
     d = float(prm.get("approach_distance", 0.0))
     mm = f"{d * 1000:.0f} mm"
@@ -233,6 +268,7 @@ def moves(op: Operation) -> list[tuple[str, str, Any]]:
         verb = "press" if op.kind == "press" else "insertion"
         return [*out, ("free", f"move to {mm} before the assembled pose of {prm['part']}", before),
                 ("linear", f"{verb} of {prm['part']} along {_vec(direction)}", tcp),
+                ("fingers", f"closed fingers at the assembled pose of {prm['part']}", prm["part"]),
                 ("release", "", (prm["part"], _pose(prm["part_pose"]))), ("linear", f"retreat from {prm['part']}", before)]
     if op.kind == "pick_screw":
         at = _pose(prm["feeder_pose"])
@@ -281,10 +317,12 @@ def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path |
                     walk.attach(arg, robot)
                 elif kind == "release":
                     walk.release(*arg)
+                elif kind == "fingers":
+                    walk.fingers(robot, arg)
                 else:
                     checked += 1
                     getattr(walk, kind)(robot, arg)
-            except PlanningFailure as e:
+            except (PlanningFailure, FingersCollide) as e:
                 name = step_name(op)
                 raise ReachabilityError((titles or {}).get(op.id, name), name, robot, what, e,
                                         walk.snapshot(kind, arg)) from None

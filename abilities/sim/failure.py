@@ -90,6 +90,8 @@ def describe(error: BaseException, ability: str, t: float, planner: MotionPlanne
     elif isinstance(error, StartInCollision | MotionCollision | PartCollision | FingerCollision | ToolCollision
                     | InsertionFailed):
         pairs = tuple(error.pairs)
+    else:  # a plan-time check's error naming its objects (planning.finger_clearance.FingersCollide)
+        pairs = tuple(getattr(error, "pairs", ()) or ())
     return Failure(time=t, ability=ability, message=str(error), kind=type(error).__name__,
                    robot=robot if isinstance(robot, str) else None, target=target, pairs=pairs, joints=joints)
 

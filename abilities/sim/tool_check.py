@@ -14,19 +14,17 @@ nothing is jumped). The tool is, in the flange frame [m]:
   screwdriver's cylinder that stops `SCREWDRIVER_CLEARANCE` short of the TCP).
 
 Obstacles: every part no robot holds (the design's meshes shrunk by its penetration
-tolerance, as in the held-part check), every part another robot carries at the same
-simulated time (`carried.py`, checked on the relative motion), and the jigs' stand-in boxes
-(`SimOptions.jig_box` under each jig pose, the planner's). The tool is not shrunk. The part
-the robot holds is not an obstacle (it moves with the fingers; their contact was checked at
-the grasp, `fingers.py`). Allowed, on the finger links only:
-
-* the **grasp part** while the gripper holds nothing: a free part whose bounding box (grown
-  by `grasp_tolerance`) holds the TCP at the trajectory's start (leaving after a release) or
-  end (coming to a grasp), on segments at that end's orientation (`at_angle`) that run along
-  the TCP z (`direction_angle`), i.e. the straight approach and retreat;
-* the held part's **mates** (a design joint between them) on the held part's final approach
-  (the held-part check's: a segment ending at its assembled pose, along its insertion
-  direction).
+tolerance, as in the held-part check, so a link touching a part within that tolerance is
+free), every part another robot carries at the same simulated time (`carried.py`, checked
+on the relative motion), and the jigs' stand-in boxes (`SimOptions.jig_box` under each jig
+pose, the planner's). The tool is not shrunk. The part the robot holds is not an obstacle
+(it moves with the fingers; their contact was checked at the grasp, `fingers.py`). The held
+part's mates get no allowance: on its final approach the closed fingers and the body may
+touch them only within the tolerance, as any other part. Allowed, on the finger links only:
+the **grasp part** while the gripper holds nothing: a free part whose bounding box (grown by
+`grasp_tolerance`) holds the TCP at the trajectory's start (leaving after a release) or end
+(coming to a grasp), on segments at that end's orientation (`at_angle`) that run along the
+TCP z (`direction_angle`), i.e. the straight approach and retreat.
 
 Anything else is a `ToolHit` naming the link (a finger link, or `body`), the
 other object (a part id or `jig <id>`), the depth [m] and the time into the trajectory.
@@ -51,7 +49,6 @@ from abilities.sim.carried import carried_poses, near_box, relative, step_bound
 from abilities.sim.fingers import base_mesh, finger_meshes, max_opening, mount
 from abilities.sim.part_check import (
     PartCheckOptions,
-    _is_final,
     _meets,
     _Solid,
     dh_fk_many,
@@ -59,14 +56,11 @@ from abilities.sim.part_check import (
     segments,
     world_box,
 )
-from abilities.sim.twin import PartInstance
 from fcm.cell import Cell, Tool
 from planning.sweep import overlap_depth
 
 if TYPE_CHECKING:
     from abilities.sim.services import SimServices
-
-_Final = tuple[np.ndarray, Sequence[np.ndarray]]
 
 BODY = "body"
 """The link name of a tool's body (not a finger)."""
@@ -90,8 +84,7 @@ class _Obstacle:
     solid: _Solid
     mesh: trimesh.Trimesh  # unshrunk, in the obstacle's frame, for the depth
     pose: np.ndarray  # 4x4 in the frame the motion is given in (identity for a moving part)
-    fingers_may_touch: bool = False  # a grasp part or a mate on the final approach
-    mate: bool = False
+    fingers_may_touch: bool = False  # a grasp part, on the straight approach or retreat
 
 
 class _Link:
@@ -168,21 +161,19 @@ def tool_hit(services: SimServices, robot: str, times: np.ndarray, positions: np
     radius = max(s.radius for _, s in links)
 
     grasp = _grasp_parts(services, tool, flanges, t) if not held else set()
-    mates = {k for p in held for k in twin.parts if frozenset((p.id, k)) in geo.mates}
     obstacles: dict[str, _Obstacle] = {}
     for pid, p in twin.parts.items():
         if p.robot is None:
             obstacles[pid] = _Obstacle(geo.solid(pid), geo._local[pid], twin.part_pose(pid, t).matrix(),
-                                       pid in grasp, pid in mates)
+                                       pid in grasp)
     jb = services.options.jig_box
     jig = _jig_solid(tuple(jb))
     for j in cell.jigs:
         pose = j.pose.matrix() @ np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -jb[2] / 2], [0, 0, 0, 1.0]])
         obstacles[f"jig {j.id}"] = _Obstacle(jig, jig.mesh, pose)
-    finals = _finals(services, held)
     margin = options.deviation + step_bound(flanges, radius)
     static = {k: o for k, o in obstacles.items() if near_box(flanges, radius, *world_box(o.solid.corners, o.pose), margin).any()}
-    hit = _sweep(tool.id, links, flanges, times, static, finals, _ends(tool, flanges), options)
+    hit = _sweep(tool.id, links, flanges, times, static, _ends(tool, flanges), options)
     if hit is not None:
         return hit
     for pid, mk in carried_poses(twin, robot, t + np.asarray(times, dtype=float)).items():
@@ -191,7 +182,7 @@ def tool_hit(services: SimServices, robot: str, times: np.ndarray, positions: np
         if not near_box(rel, radius, lo, hi, options.deviation + step_bound(rel, radius)).any():
             continue
         moving = {pid: _Obstacle(geo.solid(pid), geo._local[pid], np.eye(4))}
-        hit = _sweep(tool.id, links, rel, times, moving, [], [], options)
+        hit = _sweep(tool.id, links, rel, times, moving, [], options)
         if hit is not None:
             return hit
     return None
@@ -226,15 +217,6 @@ def _ends(tool: Tool, flanges: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]
     return [(flanges[i][:3, :3], flanges[i][:3, :3] @ z) for i in (0, -1)]
 
 
-def _finals(services: SimServices, held: Sequence[PartInstance]) -> list[tuple[np.ndarray, _Final]]:
-    """Per held part: its pose in the flange frame, its assembled pose and insertion directions."""
-    out = []
-    for p in held:
-        dirs = [np.asarray(d, dtype=float) for d in services.ctx.insertion_directions(p.id)]
-        out.append((p.offset.matrix(), (services.ctx.part_assembly_pose(p.id).matrix(), dirs)))
-    return out
-
-
 def _straight_end(m0: np.ndarray, m1: np.ndarray, ends: Sequence[tuple[np.ndarray, np.ndarray]],
                   o: PartCheckOptions) -> bool:
     """Whether the segment m0 -> m1 (flange poses) keeps the orientation of the motion's start
@@ -262,8 +244,7 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, times: np.ndarray,
-           obstacles: Mapping[str, _Obstacle], finals: Sequence[tuple[np.ndarray, _Final]],
-           ends: Sequence[tuple[np.ndarray, np.ndarray]], options: PartCheckOptions) -> ToolHit | None:
+           obstacles: Mapping[str, _Obstacle], ends: Sequence[tuple[np.ndarray, np.ndarray]], options: PartCheckOptions) -> ToolHit | None:
     """The first hit of the tool (`links`, flange frame) moved through `poses` (N x 4 x 4, in
     the obstacles' frame) on `obstacles` (poses in that frame; identity for a moving one)."""
     if not obstacles:
@@ -283,7 +264,6 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, tim
             w = step / length if length > 0 else np.array([0.0, 0.0, 1.0])
             inv0 = np.linalg.inv(m0)
             approach = bool(ends) and _straight_end(m0, m1, ends, options)
-            final = any(_is_final(m0 @ off, m1 @ off, f, options) for off, f in finals)
             hits = []
             for name, link in links:
                 lo0, hi0 = world_box(link.corners, m0)
@@ -293,7 +273,7 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, tim
                     blo, bhi = boxes[k]
                     if np.any(lo > bhi) or np.any(blo > hi):
                         continue
-                    if name != BODY and ((o.fingers_may_touch and approach) or (o.mate and final)):
+                    if name != BODY and o.fingers_may_touch and approach:
                         continue
                     if _meets(link.solid, o.solid, inv0 @ o.pose, w, length):
                         hits.append(_locate(tool, name, link, k, o, poses, times, a, b))

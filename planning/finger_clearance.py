@@ -1,0 +1,132 @@
+"""Closed gripper fingers at a part's assembled pose, against the parts present (plan time).
+
+The twin sweeps a Robotiq 2F-85's finger links, closed to the grasp width, along the held
+part's final approach against every part present (`abilities.sim.tool_check`): a link may
+touch a part (a mate of the held part included) only within the design's penetration
+tolerance. Plan time asks the same question where it matters most, at the end of that
+approach: the fingers closed to the width of the part at its grasp (the part's extent along
+the TCP y through the TCP, `abilities.sim.grasp_check.closing_width`), posed by the twin's
+finger model (`abilities.sim.fingers.finger_objects`, the airo-models URDF's linkage, turned
+by `motion_planner.collision.robotiq_2f85_mount`), tested with FCL against each part's mesh
+as the feasibility check prepares it, shrunk by the design's tolerance
+(`planning.feasibility.DEFAULT_TOLERANCE_RATIO` of the smallest part's diagonal, the twin's);
+the depth of a hit is the thickness of the link's and the unshrunk part's common solid
+(`planning.sweep.overlap_depth`, manifold3d), as the twin reports it.
+
+Used by the reachability check (`planning.reachability`: a place, press or transfer whose
+closed fingers go into a part present fails there, as `FingersCollide`) and by grasp
+generation (`planning.grasps`, the fallback grasp in `planning.tool_matching`: a grasp is
+chosen whose closed fingers clear the other parts). Only a 2F-85 is modelled; for any other
+gripper nothing is checked. Lengths [m], poses 4 x 4 in one frame (cell or assembly).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from fcm.design import Design
+from fcm.pose import Pose
+
+TCP_DEPTH_2F85 = 0.15
+"""Flange-to-TCP distance [m] along the flange z assumed for a 2F-85 where no cell gives its
+TCP (grasp generation at import): the examples' cells' (the open pads' tips sit 0.9 mm short
+of it; closed to 8 mm they reach 13.2 mm beyond it)."""
+
+
+def is_2f85(model: str, kind: str = "gripper", mesh: str | None = None) -> bool:
+    """Whether a gripper of `model` is a Robotiq 2F-85 the finger model stands for (the twin's
+    test: no mesh of its own, `2f` or `robotiq` in the model name)."""
+    m = model.lower().replace("-", "_")
+    return kind == "gripper" and not mesh and ("2f" in m or "robotiq" in m)
+
+
+@dataclass(frozen=True)
+class FingerClash:
+    """Finger link `finger` closed to `width` [m] penetrates part `part` by `depth` [m]."""
+
+    finger: str
+    part: str
+    depth: float
+    width: float
+
+
+class FingersCollide(Exception):
+    """The fingers of `tool` on `robot`, closed on `held` at its assembled pose, go into a part
+    present: `clash` is the deepest link; `pairs` is ((tool, part),) as the motion planner's
+    failures name colliding objects."""
+
+    def __init__(self, robot: str, tool: str, held: str, clash: FingerClash) -> None:
+        super().__init__(f"{robot}: the fingers of tool '{tool}' closed on part '{held}' "
+                         f"({clash.width * 1000:.1f} mm) at its assembled pose: finger '{clash.finger}' penetrates "
+                         f"part '{clash.part}' by {clash.depth * 1000:.1f} mm (allowed: the design's tolerance); "
+                         f"grasp '{held}' where the closed fingers clear the parts present (toward its free end)")
+        self.robot, self.tool, self.held, self.clash = robot, tool, held, clash
+        self.pairs = ((tool, clash.part),)
+
+
+class FingerClearance:
+    """The design's parts ready for closed-finger tests (meshes prepared once, BVHs on first use)."""
+
+    def __init__(self, design: Design, design_file: Path | None) -> None:
+        from planning.feasibility import DEFAULT_TOLERANCE_RATIO
+        from planning.part_shapes import PartShapes
+
+        meshes = PartShapes(design, design_file).meshes  # assembly frame
+        self.tolerance = DEFAULT_TOLERANCE_RATIO * min(float(np.linalg.norm(m.extents)) for m in meshes.values())
+        self.local = {p.id: meshes[p.id].copy().apply_transform(p.pose.inverse().matrix()) for p in design.parts}
+        self._bvh: dict[str, object] = {}
+
+    def _model(self, part: str) -> object:
+        if part not in self._bvh:
+            from planning.liaison import fcl_model
+            from planning.mesh_prep import shrink
+
+            self._bvh[part] = fcl_model(shrink(self.local[part], self.tolerance))
+        return self._bvh[part]
+
+    def width(self, part: str, part_pose: np.ndarray, tcp: np.ndarray) -> float | None:
+        """The closing width [m] on `part` at `part_pose` with the TCP at `tcp` (the twin's
+        `closing_width`), or None when the fingers' line misses it."""
+        from abilities.sim.grasp_check import closing_width
+
+        return closing_width(self.local[part], Pose.from_matrix(part_pose), Pose.from_matrix(tcp))
+
+    def clashes(self, width: float, tcp: np.ndarray, flange: np.ndarray,
+                parts: Mapping[str, np.ndarray]) -> list[FingerClash]:
+        """The finger links of a 2F-85 with its TCP at `tcp` (flange frame), closed to `width`
+        [m], on the flange at `flange`, that penetrate `parts` (id -> pose, the flange's frame)
+        beyond the tolerance; deepest first."""
+        import fcl
+
+        from abilities.sim.fingers import finger_meshes, finger_objects, max_opening
+        from planning.sweep import overlap_depth
+
+        w = min(float(width), max_opening())
+        objects = finger_objects(w, tcp, flange)
+        meshes = {k: m.apply_transform(flange) for k, m in finger_meshes(w, tcp).items()}
+        req = fcl.CollisionRequest(num_max_contacts=16, enable_contact=True)
+        out = []
+        for pid, pose in parts.items():
+            lo, hi = _box(self.local[pid], pose)
+            obj = None
+            for link, fo in objects.items():
+                flo, fhi = meshes[link].bounds
+                if np.any(flo > hi) or np.any(lo > fhi):
+                    continue
+                obj = obj or fcl.CollisionObject(self._model(pid), fcl.Transform(pose[:3, :3], pose[:3, 3]))
+                res = fcl.CollisionResult()
+                if fcl.collide(fo, obj, req, res):
+                    fallback = max((c.penetration_depth for c in res.contacts), default=0.0)
+                    placed = self.local[pid].copy().apply_transform(pose)
+                    out.append(FingerClash(link, pid, overlap_depth(meshes[link], placed, fallback), float(width)))
+        return sorted(out, key=lambda c: -c.depth)
+
+
+def _box(mesh: trimesh.Trimesh, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    pts = trimesh.bounds.corners(mesh.bounds) @ pose[:3, :3].T + pose[:3, 3]
+    return pts.min(axis=0), pts.max(axis=0)
