@@ -6,7 +6,13 @@ axis (else from above) on a path that no part blocks in the assembled state.
 Candidate closing directions are the normals of the mesh's largest flat facets and its
 principal axes; along each, rays from the centre of mass find the outermost surface on
 both sides, which must face along that direction (parallel faces). The grasp is the
-centre between them; the pair whose centre is nearest the centre of mass wins.
+centre between them; the pair whose centre is nearest the centre of mass wins. For a
+Robotiq 2F-85 the fingers closed to that width at the part's assembled pose (the twin's
+finger model, `planning.finger_clearance`, TCP `TCP_DEPTH_2F85` from the flange) must clear
+every other part of the assembled design (as the approach corridor, the worst case of any
+sequence) within the design's tolerance; where they do not, the rays start from points
+moved along the approach axis, nearest first (`GraspOptions.shift_step`), so a pin pressed
+into a plate is grasped toward its free end.
 Recipes written here carry `generated: true`. Lengths [m], poses relative to the part
 origin, TCP +z the approach, +y the closing direction.
 """
@@ -24,6 +30,7 @@ from fcm.mesh import part_mesh
 from fcm.pose import Pose
 from fcm.recipe import Recipe, RecipeBook
 from fcm.tooling import Gripper, ToolingDatabase
+from planning.finger_clearance import TCP_DEPTH_2F85, FingerClash, FingerClearance, is_2f85
 from planning.raycast import ray_triangles
 
 MIN_WIDTH_M = 0.001
@@ -36,9 +43,14 @@ class GraspOptions:
     """clearance: fingers start this far outside each face [m]; corridor: length of the
     approach path checked above the grasp [m]; approach_distance: the recipe's [m]."""
 
+
     clearance: float = 0.002
     corridor: float = 0.12
     approach_distance: float = 0.06
+    shift_step: float = 0.001
+    """Step [m] of the grasp's shift along the approach axis when the closed fingers meet a part
+    (at most `shift_steps` each way)."""
+    shift_steps: int = 60
 
 
 @dataclass
@@ -96,9 +108,9 @@ def clean(p: Pose) -> Pose:
 
 
 def grasp_for(design: Design, design_file: Path, part: Part, gripper: Gripper,
-              options: GraspOptions = GraspOptions()) -> tuple[Pose | None, str]:
+              options: GraspOptions = GraspOptions(), clearance: FingerClearance | None = None) -> tuple[Pose | None, str]:
     """The grasp of `part` by `gripper` (TCP pose relative to the part origin), or None
-    and why."""
+    and why. `clearance`: the design's parts for the fingers' test (built here if None)."""
     if gripper.stroke is None:
         return None, f"gripper '{gripper.model}' has no stroke"
     mesh = part_mesh(design, design_file, part)
@@ -109,38 +121,76 @@ def grasp_for(design: Design, design_file: Path, part: Part, gripper: Gripper,
                             process=False)
     m = part.pose.matrix()
     a0 = _preferred_approach(design, part)
+    fingers = _Fingers(clearance or FingerClearance(design, design_file), part, design) if is_2f85(gripper.model) else None
+    extent = float(np.max(mesh.extents))
+    shifts = [0.0] + [k * options.shift_step * sgn for k in range(1, options.shift_steps + 1) for sgn in (-1.0, 1.0)
+                      if k * options.shift_step <= extent]
     best: tuple[float, float, Pose] | None = None
     why = f"no pair of parallel faces within the {gripper.stroke * 1000:g} mm stroke"
     for n in _candidates(mesh):
-        plus, minus = _outermost(mesh, com, n), _outermost(mesh, com, -n)
-        if plus is None or minus is None:
-            continue
-        if abs(float(plus[1] @ n)) < PARALLEL or abs(float(minus[1] @ n)) < PARALLEL:
-            continue
-        width = plus[0] + minus[0]
-        if not MIN_WIDTH_M <= width <= gripper.stroke:
-            continue
         a = a0 - n * float(a0 @ n)
         if np.linalg.norm(a) < 0.5:  # the approach would be along the closing direction
-            why = "the only fitting faces face the approach direction"
+            if _pair(mesh, com, n, gripper.stroke) is not None:
+                why = "the only fitting faces face the approach direction"
             continue
         a /= np.linalg.norm(a)
-        centre = com + n * (plus[0] - minus[0]) / 2
-        fingers = [centre + n * (plus[0] - (plus[0] - minus[0]) / 2 + options.clearance),
-                   centre - n * (minus[0] + (plus[0] - minus[0]) / 2 + options.clearance)]
-        placed = [m[:3, :3] @ f + m[:3, 3] for f in fingers]
-        if not _corridor_free(world, placed, -(m[:3, :3] @ a), options.corridor):
-            why = "every fitting pair of faces has its approach blocked by a part"
-            continue
-        offset = float(np.linalg.norm(centre - com))
-        score = (offset, width)
-        if best is None or score < best[:2]:
+        for shift in shifts:  # from the centre of mass, then toward either end of the approach axis
+            origin = com + a * shift
+            pair = _pair(mesh, origin, n, gripper.stroke)
+            if pair is None:
+                continue
+            plus, minus = pair
+            width = plus + minus
+            centre = origin + n * (plus - minus) / 2
+            tips = [centre + n * (width / 2 + options.clearance), centre - n * (width / 2 + options.clearance)]
+            placed = [m[:3, :3] @ f + m[:3, 3] for f in tips]
+            if not _corridor_free(world, placed, -(m[:3, :3] @ a), options.corridor):
+                if shift == 0.0:  # as without the fingers' test: this closing direction is out
+                    why = "every fitting pair of faces has its approach blocked by a part"
+                    break
+                continue
             tcp = np.eye(4)
             tcp[:3, 1], tcp[:3, 2] = n, a
             tcp[:3, 0] = np.cross(n, a)
             tcp[:3, 3] = np.round(centre, 9)
-            best = (offset, width, clean(Pose.from_matrix(tcp)))
+            clash = fingers.clash(tcp, width) if fingers is not None else None
+            if clash is not None:
+                why = (f"the fingers closed on it ({width * 1000:.3g} mm) at its assembled pose go into part {clash.part} "
+                       f"(finger {clash.finger}, {clash.depth * 1000:.2g} mm deep) at every fitting grasp")
+                continue
+            score = (float(np.linalg.norm(centre - com)), width)
+            if best is None or score < best[:2]:
+                best = (score[0], score[1], clean(Pose.from_matrix(tcp)))
+            break  # the nearest shift that clears, for this closing direction
     return (best[2], "") if best is not None else (None, why)
+
+
+def _pair(mesh: trimesh.Trimesh, origin: np.ndarray, n: np.ndarray, stroke: float) -> tuple[float, float] | None:
+    """Distances [m] from `origin` to the outermost surface along +n and -n, when both face
+    along n (parallel faces) and the width fits `stroke`; else None."""
+    plus, minus = _outermost(mesh, origin, n), _outermost(mesh, origin, -n)
+    if plus is None or minus is None:
+        return None
+    if abs(float(plus[1] @ n)) < PARALLEL or abs(float(minus[1] @ n)) < PARALLEL:
+        return None
+    return (plus[0], minus[0]) if MIN_WIDTH_M <= plus[0] + minus[0] <= stroke else None
+
+
+class _Fingers:
+    """A 2F-85's closed fingers at a grasp of `part` in its assembled pose, against the other parts."""
+
+    def __init__(self, check: FingerClearance, part: Part, design: Design) -> None:
+        self.check = check
+        self.pose = part.pose.matrix()
+        self.others = {p.id: p.pose.matrix() for p in design.parts if p.id != part.id}
+        self.tcp = np.eye(4)
+        self.tcp[2, 3] = TCP_DEPTH_2F85
+
+    def clash(self, grasp: np.ndarray, width: float) -> FingerClash | None:
+        """The deepest finger link in another part with the TCP at `grasp` (part frame), or None."""
+        flange = self.pose @ grasp @ np.linalg.inv(self.tcp)
+        found = self.check.clashes(width, self.tcp, flange, self.others)
+        return found[0] if found else None
 
 
 def write_recipes(report: GraspReport, book: RecipeBook | None, path: Path) -> RecipeBook:
@@ -159,6 +209,7 @@ def generate_recipes(design: Design, design_file: Path, db: ToolingDatabase, boo
     report = GraspReport()
     covered = {r.part_model for r in book.recipes} if book else set()
     done: set[str] = set()
+    clearance: FingerClearance | None = None
     for part in design.parts:
         model = part.model_name
         if model in covered or model in done:
@@ -169,7 +220,9 @@ def generate_recipes(design: Design, design_file: Path, db: ToolingDatabase, boo
             if g.grasps.get(model):
                 reasons.append(f"{g.model}: the tooling db lists its grasps")
                 continue
-            pose, why = grasp_for(design, design_file, part, g, options)
+            if clearance is None and is_2f85(g.model):
+                clearance = FingerClearance(design, design_file)
+            pose, why = grasp_for(design, design_file, part, g, options, clearance)
             if pose is None:
                 reasons.append(f"{g.model}: {why}")
                 continue

@@ -47,7 +47,7 @@ def test_step_to_completed_twin_run(tmp_path: Path) -> None:
     rep = json.loads(imp.stdout)
     assert rep["fastener_models"] == ["M5x20"] and rep["review"] == []
     assert {j["type"] for j in rep["joints"]} == {"fastened", "press_fit"}
-    assert (tmp_path / "out" / "out_meshes" / "dowel_pin_8x16.ply").is_file()
+    assert (tmp_path / "out" / "out_meshes" / "dowel_pin_8x30.ply").is_file()
     check = subprocess.run([sys.executable, "-m", "fcm", "check", str(design)], cwd=tmp_path / "out" / "out_meshes",
                            capture_output=True, text=True, check=False, timeout=300)
     assert check.returncode == 0, check.stdout + check.stderr

@@ -10,7 +10,9 @@ The assembly (mm; assembly frame at the centre of the base plate's bottom face, 
   `riser_2` at x 40 turned 180 degrees about z (its hole at (40, 10));
 - `screw_1`, `screw_2`: `ISO4762_M5x20` modelled as solids (head 8.5 x 5, shank 5 x 20),
   heads on the risers' tops, shanks 5 mm into the base;
-- `pin` (`dowel_pin_8x16`): 8 x 16, pressed 8 mm into the base's bore.
+- `pin` (`dowel_pin_8x30`): 8 x 30, pressed 8 mm into the base's bore (22 mm stand out: a
+  2F-85 closed on 8 mm reaches 13.2 mm past its TCP, so the fingers clear the plate only on
+  a pin that stands out further than that).
 
 `write_step(...)` and `write_glb(...)` are also used by the tests for their bad inputs.
 """
@@ -75,8 +77,8 @@ def screw_m5x20() -> TopoDS_Shape:
 
 
 def dowel_pin() -> TopoDS_Shape:
-    """Local frame at the pin's centre (z -8..8)."""
-    return cyl(0, 0, -8, 4.0, 16)
+    """Local frame 8 mm above the pressed end, at the bore's entry when assembled (z -8..22)."""
+    return cyl(0, 0, -8, 4.0, 30)
 
 
 def two_blocks() -> TopoDS_Shape:
@@ -132,7 +134,7 @@ def bracket() -> Node:
         risers,
         Node("screw_1", placement(-40, -10, 25), sc, "ISO4762_M5x20", BLACK),
         Node("screw_2", placement(40, 10, 25), sc, "ISO4762_M5x20", BLACK),
-        Node("pin", placement(0, 0, 10), pin, "dowel_pin_8x16", STEEL),
+        Node("pin", placement(0, 0, 10), pin, "dowel_pin_8x30", STEEL),
     ])
 
 

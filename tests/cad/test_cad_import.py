@@ -240,7 +240,7 @@ def test_summary_table(files: dict[str, Path], tmp_path: Path, capsys: pytest.Ca
     text = capsys.readouterr().out
     assert "screw_1 (M5x20)" in text and "base-pin press_fit 12666.9 N" in text
     assert sorted(p.name for p in (tmp_path / "meshes").iterdir()) == [
-        "dowel_pin_8x16.stl", "plate_base_160x80x10.stl", "standoff_20x40x15.stl"]
+        "dowel_pin_8x30.stl", "plate_base_160x80x10.stl", "standoff_20x40x15.stl"]
 
 
 def test_step_as_a_part_mesh_names_the_package(outside_paths: None, files: dict[str, Path], tmp_path: Path) -> None:

@@ -36,7 +36,7 @@ def test_recipes_from_geometry(tmp_path: Path) -> None:
     assert design.recipes == "recipes.json"
     book = load_recipes(tmp_path / "recipes.json", design)
     by_model = {r.part_model: r for r in book.recipes}
-    assert sorted(by_model) == ["dowel_pin_8x16", "plate_base_160x80x10", "standoff_20x40x15"]
+    assert sorted(by_model) == ["dowel_pin_8x30", "plate_base_160x80x10", "standoff_20x40x15"]
     closing = {}
     for model, r in by_model.items():
         assert r.generated and r.gripper_model == "robotiq_2f85" and r.jig_grasp == r.assembly_grasp
@@ -46,7 +46,7 @@ def test_recipes_from_geometry(tmp_path: Path) -> None:
         assert np.linalg.norm(r.jig_grasp.position) < 1e-3, model  # at the centre of mass
     assert abs(closing["plate_base_160x80x10"][1]) == pytest.approx(1.0)  # across the 80 mm, not the 160 mm
     assert abs(closing["standoff_20x40x15"][0]) == pytest.approx(1.0)  # across the 20 mm
-    assert abs(closing["dowel_pin_8x16"][2]) < 1e-9  # across the pin's diameter
+    assert abs(closing["dowel_pin_8x30"][2]) < 1e-9  # across the pin's diameter
 
 
 def test_narrow_gripper_says_why(tmp_path: Path) -> None:
@@ -54,7 +54,7 @@ def test_narrow_gripper_says_why(tmp_path: Path) -> None:
     design = load_design(tmp_path / "design.json")
     db = ToolingDatabase.model_validate_json(_tooling(tmp_path, 0.012).read_text())
     rep = generate_recipes(design, tmp_path / "design.json", db)
-    assert [r.part_model for r in rep.recipes] == ["dowel_pin_8x16"]
+    assert [r.part_model for r in rep.recipes] == ["dowel_pin_8x30"]
     # the 10 mm plate thickness fits, but the line through the centre of mass runs up the open pin bore
     assert rep.skipped["plate_base_160x80x10"] == "robotiq_2f85: no pair of parallel faces within the 12 mm stroke"
     assert rep.skipped["standoff_20x40x15"] == "robotiq_2f85: no pair of parallel faces within the 12 mm stroke"
