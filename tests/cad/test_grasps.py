@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -43,10 +44,51 @@ def test_recipes_from_geometry(tmp_path: Path) -> None:
         rot = r.jig_grasp.rotation()
         assert np.allclose(rot[:, 2], (0, 0, -1), atol=1e-9), model  # approach along the mating axis (down)
         closing[model] = rot[:, 1]
-        assert np.linalg.norm(r.jig_grasp.position) < 1e-3, model  # at the centre of mass
+    heights = {model: r.jig_grasp.position[2] for model, r in by_model.items()}
+    assert np.linalg.norm(by_model["plate_base_160x80x10"].jig_grasp.position) < 1e-3  # at the centre of mass
     assert abs(closing["plate_base_160x80x10"][1]) == pytest.approx(1.0)  # across the 80 mm, not the 160 mm
-    assert abs(closing["standoff_20x40x15"][0]) == pytest.approx(1.0)  # across the 20 mm
     assert abs(closing["dowel_pin_8x30"][2]) < 1e-9  # across the pin's diameter
+    # the closed fingers reach 13.2 mm (8 mm) and 11.3 mm (40 mm) past the TCP: at the centre of mass
+    # they would go into the base, so the pin and the standoff are grasped higher, clear of it
+    for model, r in by_model.items():
+        part = next(p for p in design.parts if p.model_name == model)
+        assert _closed_fingers_in(design, tmp_path / "design.json", part, r.jig_grasp) == [], model
+    pin = next(p for p in design.parts if p.model_name == "dowel_pin_8x30")
+    com = by_model["dowel_pin_8x30"].jig_grasp.model_copy(update={"position": (0.0, 0.0, 0.007)})  # the pin's centre of mass (z -8..22)
+    assert _closed_fingers_in(design, tmp_path / "design.json", pin, com) == ["base"]
+    assert heights["dowel_pin_8x30"] > 0.0132 and heights["standoff_20x40x15"] > 0.0  # above the centre of mass
+
+
+def _closed_fingers_in(design: Any, design_file: Path, part: Any, grasp: Any) -> list[str]:
+    """Parts a 2F-85's fingers (TCP 150 mm from the flange), closed to the part's width along
+    the TCP y at `grasp`, share more than 0.1 mm of solid with at the assembled pose (manifold3d)."""
+    import manifold3d as mf
+
+    from abilities.sim.fingers import finger_meshes
+    from fcm.mesh import part_mesh
+
+    def solid(m: Any) -> Any:
+        return mf.Manifold(mf.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
+                                   tri_verts=np.asarray(m.faces, dtype=np.uint32)))
+    local = part_mesh(design, design_file, part)
+    axis = grasp.rotation()[:, 1]
+    along = np.asarray(local.vertices) @ axis
+    near = np.abs((np.asarray(local.vertices) - np.asarray(grasp.position)) @ grasp.rotation()[:, 2]) < 1e-3
+    width = float(np.ptp(along[near])) if near.any() else float(np.ptp(along))
+    tcp = np.eye(4)
+    tcp[2, 3] = 0.15
+    flange = (part.pose * grasp).matrix() @ np.linalg.inv(tcp)
+    out = []
+    for other in design.parts:
+        if other.id == part.id:
+            continue
+        placed = part_mesh(design, design_file, other, placed=True)
+        for m in finger_meshes(width, tcp).values():
+            common = solid(m.copy().apply_transform(flange)) ^ solid(placed)
+            if not common.is_empty() and float(np.min(np.ptp(np.asarray(common.bounding_box()).reshape(2, 3), axis=0))) > 1e-4:
+                out.append(other.id)
+                break
+    return out
 
 
 def test_narrow_gripper_says_why(tmp_path: Path) -> None:
