@@ -168,6 +168,15 @@ def test_a_peg_grasped_near_its_inserted_end_fails_naming_finger_mate_and_depth(
     assert err.link in PADS and err.other == "A" and err.robot == "ur_right"
     assert err.depth == pytest.approx(want, abs=2e-4)
     assert f"penetrates part 'A' by {want * 1000:.1f} mm" in str(err)
+    # the same grasp at plan time (the reachability walk's test at the end of the insertion)
+    s = backend.services
+    d, tcp = s.ctx.design, s.ctx.cell.tool("gripper").tcp.matrix()
+    check = FingerClearance(d, d.source)
+    width = check.width("P", s.ctx.part_assembly_pose("P").matrix(), target.matrix())
+    assert width == pytest.approx(PEG, abs=1e-6)
+    found = check.clashes(width, tcp, target.matrix() @ np.linalg.inv(tcp), {"A": s.ctx.part_assembly_pose("A").matrix()})
+    assert found and found[0].finger in PADS and found[0].part == "A"
+    assert found[0].depth == pytest.approx(want, abs=2e-4)
 
 
 def test_a_peg_grasped_clear_of_its_mate_passes(tmp_path: Path) -> None:
