@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -47,7 +48,7 @@ def is_2f85(model: str, kind: str = "gripper", mesh: str | None = None) -> bool:
 
 @dataclass(frozen=True)
 class FingerClash:
-    """Finger link `finger` closed to `width` [m] penetrates part `part` by `depth` [m]."""
+    """Finger link `finger` closed to `width` [m] penetrates `part` (a part id, or `jig <id>`) by `depth` [m]."""
 
     finger: str
     part: str
@@ -63,23 +64,34 @@ class FingersCollide(Exception):
     def __init__(self, robot: str, tool: str, held: str, clash: FingerClash) -> None:
         super().__init__(f"{robot}: the fingers of tool '{tool}' closed on part '{held}' "
                          f"({clash.width * 1000:.1f} mm) at its assembled pose: finger '{clash.finger}' penetrates "
-                         f"part '{clash.part}' by {clash.depth * 1000:.1f} mm (allowed: the design's tolerance); "
+                         f"{_named(clash.part)} by {clash.depth * 1000:.1f} mm (allowed: the design's tolerance); "
                          f"grasp '{held}' where the closed fingers clear the parts present (toward its free end)")
         self.robot, self.tool, self.held, self.clash = robot, tool, held, clash
-        self.pairs = ((tool, clash.part),)
+        self.pairs = ((tool, clash.part.removeprefix("jig ")),)
 
 
 class FingerClearance:
-    """The design's parts ready for closed-finger tests (meshes prepared once, BVHs on first use)."""
+    """The design's parts ready for closed-finger tests (meshes prepared on first use, once;
+    a part's BVH when a finger's box first meets it)."""
 
     def __init__(self, design: Design, design_file: Path | None) -> None:
-        from planning.feasibility import DEFAULT_TOLERANCE_RATIO
+        self.design, self.design_file = design, design_file
+        self._bvh: dict[str, object] = {}
+
+    @cached_property
+    def local(self) -> dict[str, trimesh.Trimesh]:
+        """Each part's prepared mesh (`planning.part_shapes`, the feasibility check's) in its own frame [m]."""
         from planning.part_shapes import PartShapes
 
-        meshes = PartShapes(design, design_file).meshes  # assembly frame
-        self.tolerance = DEFAULT_TOLERANCE_RATIO * min(float(np.linalg.norm(m.extents)) for m in meshes.values())
-        self.local = {p.id: meshes[p.id].copy().apply_transform(p.pose.inverse().matrix()) for p in design.parts}
-        self._bvh: dict[str, object] = {}
+        meshes = PartShapes(self.design, self.design_file).meshes  # assembly frame
+        return {p.id: meshes[p.id].copy().apply_transform(p.pose.inverse().matrix()) for p in self.design.parts}
+
+    @cached_property
+    def tolerance(self) -> float:
+        """The design's penetration tolerance [m]: `DEFAULT_TOLERANCE_RATIO` of the smallest part's diagonal."""
+        from planning.feasibility import DEFAULT_TOLERANCE_RATIO
+
+        return DEFAULT_TOLERANCE_RATIO * min(float(np.linalg.norm(m.extents)) for m in self.local.values())
 
     def _model(self, part: str) -> object:
         if part not in self._bvh:
@@ -96,11 +108,12 @@ class FingerClearance:
 
         return closing_width(self.local[part], Pose.from_matrix(part_pose), Pose.from_matrix(tcp))
 
-    def clashes(self, width: float, tcp: np.ndarray, flange: np.ndarray,
-                parts: Mapping[str, np.ndarray]) -> list[FingerClash]:
+    def clashes(self, width: float, tcp: np.ndarray, flange: np.ndarray, parts: Mapping[str, np.ndarray],
+                boxes: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None) -> list[FingerClash]:
         """The finger links of a 2F-85 with its TCP at `tcp` (flange frame), closed to `width`
         [m], on the flange at `flange`, that penetrate `parts` (id -> pose, the flange's frame)
-        beyond the tolerance; deepest first."""
+        beyond the tolerance, or `boxes` (name -> (extents [m], pose of the box's centre), not
+        shrunk: the jigs' stand-ins, as the twin's tool check has them); deepest first."""
         import fcl
 
         from abilities.sim.fingers import finger_meshes, finger_objects, max_opening
@@ -124,7 +137,23 @@ class FingerClearance:
                     fallback = max((c.penetration_depth for c in res.contacts), default=0.0)
                     placed = self.local[pid].copy().apply_transform(pose)
                     out.append(FingerClash(link, pid, overlap_depth(meshes[link], placed, fallback), float(width)))
+        for name, (extents, pose) in (boxes or {}).items():
+            box = trimesh.creation.box(extents=extents).apply_transform(pose)
+            bo = fcl.CollisionObject(fcl.Box(*[float(e) for e in extents]), fcl.Transform(pose[:3, :3], pose[:3, 3]))
+            lo, hi = box.bounds
+            for link, fo in objects.items():
+                flo, fhi = meshes[link].bounds
+                if np.any(flo > hi) or np.any(lo > fhi):
+                    continue
+                res = fcl.CollisionResult()
+                if fcl.collide(fo, bo, req, res):
+                    fallback = max((c.penetration_depth for c in res.contacts), default=0.0)
+                    out.append(FingerClash(link, name, overlap_depth(meshes[link], box, fallback), float(width)))
         return sorted(out, key=lambda c: -c.depth)
+
+
+def _named(other: str) -> str:
+    return other if other.startswith("jig ") else f"part '{other}'"
 
 
 def _box(mesh: trimesh.Trimesh, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

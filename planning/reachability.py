@@ -101,7 +101,8 @@ def _backed_off(tcp: Pose, d: float) -> Pose:
 class _Walk:
     """The cell state along the BOP, and the moves of each operation on it."""
 
-    def __init__(self, planner: MotionPlanner, cell: Cell, design: Design, design_file: Path, options: ReachOptions) -> None:
+    def __init__(self, planner: MotionPlanner, cell: Cell, design: Design, design_file: Path, options: ReachOptions,
+                 clearance: FingerClearance | None = None) -> None:
         from abilities.motion_planner import PartState
 
         self.planner, self.cell, self.design, self.options = planner, cell, design, options
@@ -115,7 +116,7 @@ class _Walk:
         self._part_state = PartState
         self._bounds = {p.id: part_mesh(design, design_file, p).bounds for p in design.parts}
         self.widths: dict[str, float | None] = {}  # held part -> closing width at its pick [m]
-        self._clearance: FingerClearance | None = None
+        self._clearance = clearance
 
     def state(self) -> CellState:
         from abilities.motion_planner import CellState
@@ -189,6 +190,7 @@ class _Walk:
         return tool if tool is not None and is_2f85(tool.model, tool.kind, tool.mesh) else None
 
     def clearance(self) -> FingerClearance:
+        """The design's parts for the closed-finger test (built on first use)."""
         if self._clearance is None:
             self._clearance = FingerClearance(self.design, self.design_file)
         return self._clearance
@@ -199,7 +201,11 @@ class _Walk:
         if tool is None or width is None:
             return  # not a 2F-85, or the fingers' line misses the part (the twin's grasp check says so)
         present = {k: p.pose.matrix() for k, p in self.parts.items() if k not in self.offset}
-        clashes = self.clearance().clashes(width, tool.tcp.matrix(), self._flange(robot).matrix(), present)
+        jb = np.asarray(self.planner.options.world.jig_box, dtype=float)
+        below = np.eye(4)
+        below[2, 3] = -jb[2] / 2  # the planner's and the twin's stand-in box, under the jig pose
+        jigs = {f"jig {j.id}": (jb, j.pose.matrix() @ below) for j in self.cell.jigs}
+        clashes = self.clearance().clashes(width, tool.tcp.matrix(), self._flange(robot).matrix(), present, jigs)
         if clashes:
             raise FingersCollide(robot, tool.id, part, clashes[0])
 
@@ -293,11 +299,11 @@ def _vec(v: list[float]) -> str:
 
 def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path | None = None,
                        options: ReachOptions | None = None, planner: MotionPlanner | None = None,
-                       titles: dict[str, str] | None = None) -> int:
+                       titles: dict[str, str] | None = None, clearance: FingerClearance | None = None) -> int:
     """Make every move of every operation of `bop` on the cell state of that point of the
     sequence; raises `ReachabilityError` at the first that fails. Returns the number of moves
     checked. `titles` maps operation ids to the names used in the message (default: step
-    names)."""
+    names); `clearance`, the design's parts for the closed-finger test (built if None)."""
     from abilities.motion_planner import MotionPlanner, PlannerOptions, PlanningFailure
 
     dfile = design_file or design.source
@@ -305,7 +311,7 @@ def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path |
         raise ValueError(f"design '{design.name}' was not loaded from a file: its meshes cannot be found")
     opts = options or ReachOptions()
     planner = planner or MotionPlanner(cell, PlannerOptions(timeout=opts.timeout))
-    walk = _Walk(planner, cell, design, Path(dfile), opts)
+    walk = _Walk(planner, cell, design, Path(dfile), opts, clearance)
     checked = 0
     for op in run_order(bop):
         robot = op.resources.get("robot") or ""
@@ -338,6 +344,7 @@ class Reachability:
                  options: ReachOptions | None = None) -> None:
         self.cell, self.design, self.design_file, self.options = cell, design, design_file, options or ReachOptions()
         self._planner: MotionPlanner | None = None
+        self._clearance: FingerClearance | None = None
         self.moves = 0
 
     @property
@@ -357,4 +364,7 @@ class Reachability:
                 where = str(self.cell.source) if self.cell.source else f"cell '{self.cell.name}'"
                 raise PlanningInputError(where, f"robots: {e} (the reachability check needs the motion planner's "
                                                 f"models; --no-reachability skips it)") from None
-        self.moves += check_reachability(bop, self.cell, self.design, self.design_file, self.options, self._planner)
+        if self._clearance is None:
+            self._clearance = FingerClearance(self.design, self.design_file or self.design.source)
+        self.moves += check_reachability(bop, self.cell, self.design, self.design_file, self.options, self._planner,
+                                         clearance=self._clearance)
