@@ -159,3 +159,39 @@ def _named(other: str) -> str:
 def _box(mesh: trimesh.Trimesh, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     pts = trimesh.bounds.corners(mesh.bounds) @ pose[:3, :3].T + pose[:3, 3]
     return pts.min(axis=0), pts.max(axis=0)
+
+
+_SHARED: dict[int, tuple[Design, FingerClearance]] = {}
+
+
+def for_design(design: Design) -> FingerClearance:
+    """One `FingerClearance` per design object (its meshes are prepared once), for callers
+    that run once per sequence (tool matching's fallback grasp)."""
+    hit = _SHARED.get(id(design))
+    if hit is None or hit[0] is not design:
+        if len(_SHARED) >= 8:
+            _SHARED.clear()
+        hit = _SHARED[id(design)] = (design, FingerClearance(design, design.source))
+    return hit[1]
+
+
+def lifted(design: Design, part: str, grasp: Pose, step: float = 0.001, steps: int = 100) -> Pose:
+    """`grasp` (a 2F-85's TCP in `part`'s frame) moved back along its own -z (against the
+    approach: toward the part's free end), `step` [m] at a time, to the first pose whose
+    closed fingers (closed to the part's width along the TCP y there; TCP `TCP_DEPTH_2F85`
+    from the flange) clear every other part of the assembled design; `grasp` itself when no
+    such pose is on the part (the reachability check then names the clash)."""
+    check = for_design(design)
+    p = design.part(part)
+    tcp = np.eye(4)
+    tcp[2, 3] = TCP_DEPTH_2F85
+    others = {o.id: o.pose.matrix() for o in design.parts if o.id != part}
+    for k in range(steps + 1):
+        g = grasp * Pose.translation(0.0, 0.0, -k * step)
+        at = p.pose.matrix() @ g.matrix()
+        width = check.width(part, p.pose.matrix(), at)
+        if width is None:
+            break  # the fingers' line has left the part
+        if not check.clashes(width, tcp, at @ np.linalg.inv(tcp), others):
+            return g if k else grasp
+    return grasp

@@ -121,7 +121,7 @@ def fallback_grasps(bop: BOP, design: Design) -> list[str]:
         gripper = op.models.get("gripper", "?")
         msg = out.setdefault(part.id, f"{op.id} {op.kind} {part.id}: no recipe and no tooling-db grasp for part model "
                              f"'{part.model_name}' with gripper model '{gripper}': a grasp computed from its joint axis "
-                             f"is used (TCP at the part origin, +z along the axis); add a recipe for it")
+                             f"is used (TCP on the part origin's axis line, +z along the axis); add a recipe for it")
         prm["grasp_warning"] = msg
     return list(out.values())
 

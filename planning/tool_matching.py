@@ -30,6 +30,7 @@ from fcm.sequence import AssemblySequence, Join
 from fcm.tooling import ToolingDatabase
 from planning.errors import PlanningError, PlanningInputError
 from planning.fastener_access import FastenerAccess
+from planning.finger_clearance import is_2f85
 from planning.tooling_db import (
     axis_grasp,
     feeders_for,
@@ -180,7 +181,9 @@ class _Matcher:
                                  f"needing at most {PRESS_FORCE_LIMIT:g} N")
 
     def grasp(self, part: Part, gripper_model: str, sub_model: str | None = None) -> Grasp | None:
-        """Recipe first, then the tooling db's grasp list, then one from the joint axes.
+        """Recipe first, then the tooling db's grasp list, then one from the joint axes (for
+        a 2F-85, moved back along its approach until the closed fingers clear the other parts,
+        `planning.finger_clearance.lifted`).
 
         With `sub_model` (a transfer), a grasp the db gives for the sub-assembly model is
         relative to the sub-assembly origin (the assembly frame) and is re-expressed
@@ -199,6 +202,10 @@ class _Matcher:
         pose2 = axis_grasp(self.design, part)
         if pose2 is None:
             return None
+        if is_2f85(g.model) and self.design.source is not None:  # closed fingers clear of the other parts
+            from planning.finger_clearance import lifted
+
+            pose2 = lifted(self.design, part.id, pose2)
         return Grasp(pose2, pose2, DEFAULT_APPROACH, g.io, "joint axis")
 
     def gripper_slot(self, op: PlannedOp, part: Part, serves: list[str]) -> None:

@@ -180,4 +180,7 @@ def test_a_part_without_recipe_or_grasp_warns_and_the_bop_records_it(tmp_path: P
     bop = json.loads(out.read_text())
     ops = [o for o in bop["operations"] if o["parameters"].get("grasp_warning")]
     assert [o["kind"] for o in ops] == ["pick", "press"] and all(o["parameters"]["grasp_source"] == "joint axis" for o in ops)
-    assert np.allclose(ops[0]["parameters"]["grasp"]["position"], [0.0, 0.0, 0.0])
+    # TCP on the pin's axis, moved up from its origin (the centre, 4.5 mm above the foot's top) until the
+    # closed pads, which reach 13.1 mm past the TCP at 6 mm, clear the foot: at least 8.6 mm up
+    pos = ops[0]["parameters"]["grasp"]["position"]
+    assert np.allclose(pos[:2], [0.0, 0.0]) and 0.0086 <= float(pos[2]) <= 0.012
