@@ -109,46 +109,62 @@ class FingerClearance:
         return closing_width(self.local[part], Pose.from_matrix(part_pose), Pose.from_matrix(tcp))
 
     def clashes(self, width: float, tcp: np.ndarray, flange: np.ndarray, parts: Mapping[str, np.ndarray],
-                boxes: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None) -> list[FingerClash]:
+                boxes: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None, exact: bool = True) -> list[FingerClash]:
         """The finger links of a 2F-85 with its TCP at `tcp` (flange frame), closed to `width`
         [m], on the flange at `flange`, that penetrate `parts` (id -> pose, the flange's frame)
         beyond the tolerance, or `boxes` (name -> (extents [m], pose of the box's centre), not
-        shrunk: the jigs' stand-ins, as the twin's tool check has them); deepest first."""
+        shrunk: the jigs' stand-ins, as the twin's tool check has them); deepest first.
+        `exact=False`: the depth is FCL's deepest contact, not manifold3d's (a yes/no search)."""
         import fcl
 
-        from abilities.sim.fingers import finger_meshes, finger_objects, max_opening
+        from abilities.sim.fingers import (
+            finger_meshes,
+            finger_objects,
+            finger_poses,
+            link_mesh,
+            max_opening,
+        )
         from planning.sweep import overlap_depth
 
         w = min(float(width), max_opening())
         objects = finger_objects(w, tcp, flange)
-        meshes = {k: m.apply_transform(flange) for k, m in finger_meshes(w, tcp).items()}
+        bounds = {k: _box(link_mesh(k), flange @ m) for k, m in finger_poses(w, tcp).items()}
+        posed: dict[str, trimesh.Trimesh] = {}
+
+        def depth(link: str, other: trimesh.Trimesh, fallback: float) -> float:
+            if not exact:
+                return fallback
+            if not posed:
+                posed.update({k: m.apply_transform(flange) for k, m in finger_meshes(w, tcp).items()})
+            return overlap_depth(posed[link], other, fallback)
+
         req = fcl.CollisionRequest(num_max_contacts=16, enable_contact=True)
         out = []
         for pid, pose in parts.items():
             lo, hi = _box(self.local[pid], pose)
             obj = None
             for link, fo in objects.items():
-                flo, fhi = meshes[link].bounds
+                flo, fhi = bounds[link]
                 if np.any(flo > hi) or np.any(lo > fhi):
                     continue
                 obj = obj or fcl.CollisionObject(self._model(pid), fcl.Transform(pose[:3, :3], pose[:3, 3]))
                 res = fcl.CollisionResult()
                 if fcl.collide(fo, obj, req, res):
                     fallback = max((c.penetration_depth for c in res.contacts), default=0.0)
-                    placed = self.local[pid].copy().apply_transform(pose)
-                    out.append(FingerClash(link, pid, overlap_depth(meshes[link], placed, fallback), float(width)))
+                    placed = self.local[pid].copy().apply_transform(pose) if exact else self.local[pid]
+                    out.append(FingerClash(link, pid, depth(link, placed, fallback), float(width)))
         for name, (extents, pose) in (boxes or {}).items():
             box = trimesh.creation.box(extents=extents).apply_transform(pose)
             bo = fcl.CollisionObject(fcl.Box(*[float(e) for e in extents]), fcl.Transform(pose[:3, :3], pose[:3, 3]))
             lo, hi = box.bounds
             for link, fo in objects.items():
-                flo, fhi = meshes[link].bounds
+                flo, fhi = bounds[link]
                 if np.any(flo > hi) or np.any(lo > fhi):
                     continue
                 res = fcl.CollisionResult()
                 if fcl.collide(fo, bo, req, res):
                     fallback = max((c.penetration_depth for c in res.contacts), default=0.0)
-                    out.append(FingerClash(link, name, overlap_depth(meshes[link], box, fallback), float(width)))
+                    out.append(FingerClash(link, name, depth(link, box, fallback), float(width)))
         return sorted(out, key=lambda c: -c.depth)
 
 
@@ -192,6 +208,6 @@ def lifted(design: Design, part: str, grasp: Pose, step: float = 0.001, steps: i
         width = check.width(part, p.pose.matrix(), at)
         if width is None:
             break  # the fingers' line has left the part
-        if not check.clashes(width, tcp, at @ np.linalg.inv(tcp), others):
+        if not check.clashes(width, tcp, at @ np.linalg.inv(tcp), others, exact=False):
             return g if k else grasp
     return grasp

@@ -126,6 +126,7 @@ def grasp_for(design: Design, design_file: Path, part: Part, gripper: Gripper,
     shifts = [0.0] + [k * options.shift_step * sgn for k in range(1, options.shift_steps + 1) for sgn in (-1.0, 1.0)
                       if k * options.shift_step <= extent]
     best: tuple[float, float, Pose] | None = None
+    last_clash: tuple[np.ndarray, float] | None = None
     why = f"no pair of parallel faces within the {gripper.stroke * 1000:g} mm stroke"
     for n in _candidates(mesh):
         a = a0 - n * float(a0 @ n)
@@ -153,15 +154,18 @@ def grasp_for(design: Design, design_file: Path, part: Part, gripper: Gripper,
             tcp[:3, 1], tcp[:3, 2] = n, a
             tcp[:3, 0] = np.cross(n, a)
             tcp[:3, 3] = np.round(centre, 9)
-            clash = fingers.clash(tcp, width) if fingers is not None else None
-            if clash is not None:
-                why = (f"the fingers closed on it ({width * 1000:.3g} mm) at its assembled pose go into part {clash.part} "
-                       f"(finger {clash.finger}, {clash.depth * 1000:.2g} mm deep) at every fitting grasp")
+            if fingers is not None and fingers.clash(tcp, width) is not None:
+                last_clash = (tcp, width)
                 continue
             score = (float(np.linalg.norm(centre - com)), width)
             if best is None or score < best[:2]:
                 best = (score[0], score[1], clean(Pose.from_matrix(tcp)))
             break  # the nearest shift that clears, for this closing direction
+    if best is None and fingers is not None and last_clash is not None:
+        clash = fingers.clash(*last_clash, exact=True)
+        if clash is not None:
+            why = (f"the fingers closed on it ({last_clash[1] * 1000:.3g} mm) at its assembled pose go into part "
+                   f"{clash.part} (finger {clash.finger}, {clash.depth * 1000:.2g} mm deep) at every fitting grasp")
     return (best[2], "") if best is not None else (None, why)
 
 
@@ -186,10 +190,11 @@ class _Fingers:
         self.tcp = np.eye(4)
         self.tcp[2, 3] = TCP_DEPTH_2F85
 
-    def clash(self, grasp: np.ndarray, width: float) -> FingerClash | None:
-        """The deepest finger link in another part with the TCP at `grasp` (part frame), or None."""
+    def clash(self, grasp: np.ndarray, width: float, exact: bool = False) -> FingerClash | None:
+        """The deepest finger link in another part with the TCP at `grasp` (part frame), or None
+        (`exact`: its depth by manifold3d, else FCL's)."""
         flange = self.pose @ grasp @ np.linalg.inv(self.tcp)
-        found = self.check.clashes(width, self.tcp, flange, self.others)
+        found = self.check.clashes(width, self.tcp, flange, self.others, exact=exact)
         return found[0] if found else None
 
 
