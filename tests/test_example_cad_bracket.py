@@ -59,6 +59,8 @@ def test_step_to_completed_twin_run(tmp_path: Path) -> None:
     passing = sorted(s["notation"] for s in out["sequences"] if s["cell_match"])
     # the assembly jig holds the base plate: base first, the risers and the pin in any order
     assert len(passing) == 6 and all(n.startswith("base ") for n in passing)
+    # the closed fingers at the pin's and the standoffs' grasps clear the base: all 6 pass reachability
+    assert all(s["reachable"] is True for s in out["sequences"] if s["cell_match"])
     assert all("assembly jig" in s["reason"] for s in out["sequences"] if not s["cell_match"])
     program = tmp_path / "assembly.pl"
     plc = _run([_tool("plc"), str(bop), "-o", str(program)])
