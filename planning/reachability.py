@@ -13,8 +13,14 @@ back; `go_home` plans to the home joints. Allowed contacts are the twin's: the d
 between parts present, a held part and the jig it leaves, and the gripper with a free part
 whose bounding box (grown by `grasp_tolerance`) holds the start or the goal TCP.
 
+At the end of every insertion or press (a `place`, `press` or `transfer`), a Robotiq 2F-85's
+fingers closed to the grasp width (the part's width along the TCP y at its pick) are tested
+against every part present but the held one (`planning.finger_clearance`): the twin's tool
+check allows a finger into a part, mates included, only within the design's tolerance.
+
 A failure is the planner's typed error (`Unreachable`, `StartInCollision`, `GoalInCollision`,
-`NoPlan`) with the operation and the move named, the words the twin would use:
+`NoPlan`, or `FingersCollide` for the closed fingers) with the operation and the move named,
+the words the twin would use:
 
     op10 fasten s_ab1 (join D = A+B, base A): move to 30 mm before the hole of s_ab1: ur_left:
     target (-0.0920, -0.0120, 0.7300) m unreachable: all 8 IK solutions within limits in
@@ -33,11 +39,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fcm.bop import BOP, Operation
-from fcm.cell import Cell
+from fcm.cell import Cell, Tool
 from fcm.design import Design
 from fcm.mesh import mesh_path, part_mesh
 from fcm.pose import Pose
 from planning.errors import CellSnapshot, PlanningInputError, ReachabilityError
+from planning.finger_clearance import FingerClearance, FingersCollide, is_2f85
 
 __all__ = ["CellSnapshot", "ReachOptions", "Reachability", "ReachabilityError", "check_reachability", "moves",
            "run_order", "step_name"]
@@ -94,7 +101,8 @@ def _backed_off(tcp: Pose, d: float) -> Pose:
 class _Walk:
     """The cell state along the BOP, and the moves of each operation on it."""
 
-    def __init__(self, planner: MotionPlanner, cell: Cell, design: Design, design_file: Path, options: ReachOptions) -> None:
+    def __init__(self, planner: MotionPlanner, cell: Cell, design: Design, design_file: Path, options: ReachOptions,
+                 clearance: FingerClearance | None = None) -> None:
         from abilities.motion_planner import PartState
 
         self.planner, self.cell, self.design, self.options = planner, cell, design, options
@@ -107,6 +115,8 @@ class _Walk:
         self.loaded: set[str] = set()  # robots whose screwdriver holds a screw
         self._part_state = PartState
         self._bounds = {p.id: part_mesh(design, design_file, p).bounds for p in design.parts}
+        self.widths: dict[str, float | None] = {}  # held part -> closing width at its pick [m]
+        self._clearance = clearance
 
     def state(self) -> CellState:
         from abilities.motion_planner import CellState
@@ -173,8 +183,38 @@ class _Walk:
             raise GoalInCollision(robot, tuple(float(v) for v in g), tuple(world.colliding_pairs(g)))
         self._moved(robot, list(joints))
 
+    def _gripper(self, robot: str) -> Tool | None:
+        """`robot`'s tool when it is a 2F-85 (the finger model's), else None."""
+        tid = self.cell.robot(robot).tool
+        tool = self.cell.tool(tid) if tid else None
+        return tool if tool is not None and is_2f85(tool.model, tool.kind, tool.mesh) else None
+
+    def clearance(self) -> FingerClearance:
+        """The design's parts for the closed-finger test (built on first use)."""
+        if self._clearance is None:
+            self._clearance = FingerClearance(self.design, self.design_file)
+        return self._clearance
+
+    def fingers(self, robot: str, part: str) -> None:
+        """The closed fingers holding `part`, where `robot` is now, against the parts present."""
+        tool, width = self._gripper(robot), self.widths.get(part)
+        if tool is None or width is None:
+            return  # not a 2F-85, or the fingers' line misses the part (the twin's grasp check says so)
+        present = {k: p.pose.matrix() for k, p in self.parts.items() if k not in self.offset}
+        jb = np.asarray(self.planner.options.world.jig_box, dtype=float)
+        below = np.eye(4)
+        below[2, 3] = -jb[2] / 2  # the planner's and the twin's stand-in box, under the jig pose
+        jigs = {f"jig {j.id}": (jb, j.pose.matrix() @ below) for j in self.cell.jigs}
+        clashes = self.clearance().clashes(width, tool.tcp.matrix(), self._flange(robot).matrix(), present, jigs)
+        if clashes:
+            raise FingersCollide(robot, tool.id, part, clashes[0])
+
     def attach(self, part: str, robot: str) -> None:
         tool = self.cell.robot(robot).tool
+        gripper = self._gripper(robot)
+        if gripper is not None:
+            tcp = (self._flange(robot) * gripper.tcp).matrix()
+            self.widths[part] = self.clearance().width(part, self.parts[part].pose.matrix(), tcp)
         self.offset[part] = (robot, self._flange(robot).inverse() * self.parts[part].pose)
         self.parts[part] = self.parts[part].model_copy(update={"attached_to": tool or robot})
 
@@ -208,7 +248,8 @@ class _Walk:
 
 def moves(op: Operation) -> list[tuple[str, str, Any]]:
     """The moves of one operation's template: (kind, what, argument); kinds `free`,
-    `linear`, `home`, `attach`, `release`, `unload`."""
+    `linear`, `home`, `attach`, `release`, `unload`, and `fingers` (the closed fingers'
+    test at the end of an insertion, no move)."""
     prm = op.parameters
     d = float(prm.get("approach_distance", 0.0))
     mm = f"{d * 1000:.0f} mm"
@@ -233,6 +274,7 @@ def moves(op: Operation) -> list[tuple[str, str, Any]]:
         verb = "press" if op.kind == "press" else "insertion"
         return [*out, ("free", f"move to {mm} before the assembled pose of {prm['part']}", before),
                 ("linear", f"{verb} of {prm['part']} along {_vec(direction)}", tcp),
+                ("fingers", f"closed fingers at the assembled pose of {prm['part']}", prm["part"]),
                 ("release", "", (prm["part"], _pose(prm["part_pose"]))), ("linear", f"retreat from {prm['part']}", before)]
     if op.kind == "pick_screw":
         at = _pose(prm["feeder_pose"])
@@ -257,11 +299,11 @@ def _vec(v: list[float]) -> str:
 
 def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path | None = None,
                        options: ReachOptions | None = None, planner: MotionPlanner | None = None,
-                       titles: dict[str, str] | None = None) -> int:
+                       titles: dict[str, str] | None = None, clearance: FingerClearance | None = None) -> int:
     """Make every move of every operation of `bop` on the cell state of that point of the
     sequence; raises `ReachabilityError` at the first that fails. Returns the number of moves
     checked. `titles` maps operation ids to the names used in the message (default: step
-    names)."""
+    names); `clearance`, the design's parts for the closed-finger test (built if None)."""
     from abilities.motion_planner import MotionPlanner, PlannerOptions, PlanningFailure
 
     dfile = design_file or design.source
@@ -269,7 +311,7 @@ def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path |
         raise ValueError(f"design '{design.name}' was not loaded from a file: its meshes cannot be found")
     opts = options or ReachOptions()
     planner = planner or MotionPlanner(cell, PlannerOptions(timeout=opts.timeout))
-    walk = _Walk(planner, cell, design, Path(dfile), opts)
+    walk = _Walk(planner, cell, design, Path(dfile), opts, clearance)
     checked = 0
     for op in run_order(bop):
         robot = op.resources.get("robot") or ""
@@ -281,10 +323,12 @@ def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path |
                     walk.attach(arg, robot)
                 elif kind == "release":
                     walk.release(*arg)
+                elif kind == "fingers":
+                    walk.fingers(robot, arg)
                 else:
                     checked += 1
                     getattr(walk, kind)(robot, arg)
-            except PlanningFailure as e:
+            except (PlanningFailure, FingersCollide) as e:
                 name = step_name(op)
                 raise ReachabilityError((titles or {}).get(op.id, name), name, robot, what, e,
                                         walk.snapshot(kind, arg)) from None
@@ -300,6 +344,7 @@ class Reachability:
                  options: ReachOptions | None = None) -> None:
         self.cell, self.design, self.design_file, self.options = cell, design, design_file, options or ReachOptions()
         self._planner: MotionPlanner | None = None
+        self._clearance: FingerClearance | None = None
         self.moves = 0
 
     @property
@@ -319,4 +364,7 @@ class Reachability:
                 where = str(self.cell.source) if self.cell.source else f"cell '{self.cell.name}'"
                 raise PlanningInputError(where, f"robots: {e} (the reachability check needs the motion planner's "
                                                 f"models; --no-reachability skips it)") from None
-        self.moves += check_reachability(bop, self.cell, self.design, self.design_file, self.options, self._planner)
+        if self._clearance is None:
+            self._clearance = FingerClearance(self.design, self.design_file or self.design.source)
+        self.moves += check_reachability(bop, self.cell, self.design, self.design_file, self.options, self._planner,
+                                         clearance=self._clearance)

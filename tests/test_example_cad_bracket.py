@@ -47,7 +47,7 @@ def test_step_to_completed_twin_run(tmp_path: Path) -> None:
     rep = json.loads(imp.stdout)
     assert rep["fastener_models"] == ["M5x20"] and rep["review"] == []
     assert {j["type"] for j in rep["joints"]} == {"fastened", "press_fit"}
-    assert (tmp_path / "out" / "out_meshes" / "dowel_pin_8x16.ply").is_file()
+    assert (tmp_path / "out" / "out_meshes" / "dowel_pin_8x30.ply").is_file()
     check = subprocess.run([sys.executable, "-m", "fcm", "check", str(design)], cwd=tmp_path / "out" / "out_meshes",
                            capture_output=True, text=True, check=False, timeout=300)
     assert check.returncode == 0, check.stdout + check.stderr
@@ -59,6 +59,8 @@ def test_step_to_completed_twin_run(tmp_path: Path) -> None:
     passing = sorted(s["notation"] for s in out["sequences"] if s["cell_match"])
     # the assembly jig holds the base plate: base first, the risers and the pin in any order
     assert len(passing) == 6 and all(n.startswith("base ") for n in passing)
+    # the closed fingers at the pin's and the standoffs' grasps clear the base: all 6 pass reachability
+    assert all(s["reachable"] is True for s in out["sequences"] if s["cell_match"])
     assert all("assembly jig" in s["reason"] for s in out["sequences"] if not s["cell_match"])
     program = tmp_path / "assembly.pl"
     plc = _run([_tool("plc"), str(bop), "-o", str(program)])
