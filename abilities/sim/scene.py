@@ -39,7 +39,7 @@ import trimesh
 from abilities.motion_planner.collision import SCREWDRIVER_CLEARANCE, SCREWDRIVER_RADIUS
 from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.world import WorldOptions
-from abilities.sim import fingers
+from abilities.sim import fingers, model_cache
 from fcm.cell import Cell, Tool
 from fcm.design import Design
 from fcm.mesh import load_mesh, part_mesh
@@ -214,7 +214,7 @@ class CellScene:
 
     cell: Cell
     design: Design | None
-    spec: mujoco.MjSpec
+    spec: mujoco.MjSpec | None
     model: mujoco.MjModel
     data: mujoco.MjData
     qpos_adr: dict[str, np.ndarray]
@@ -283,11 +283,32 @@ class CellScene:
         return self.flange_pose(robot_id) * tcp
 
 
+def mocap_names(cell: Cell, design: Design | None) -> list[str]:
+    """The mocap bodies of the scene, in model order: `part/<id>`, `screw/<id>`, `bit/<tool>`."""
+    names = [] if design is None else [f"part/{p.id}" for p in design.parts] + [f"screw/{f.id}" for f in design.fasteners]
+    return names + [f"bit/{r.tool}" for r in cell.robots if r.tool and cell.tool(r.tool).kind == "screwdriver"]
+
+
 def build_scene(cell: Cell, design: Design | None = None, design_file: Path | None = None,
                 options: SceneOptions | None = None) -> CellScene:
     """Compile the twin of `cell` with the parts and fasteners of `design` (meshes resolved
-    against `design_file`, default `design.source`). Every robot starts at its `home`."""
+    against `design_file`, default `design.source`). Every robot starts at its `home`.
+
+    The compiled model is kept between runs (`model_cache`, keyed by the content of every
+    input); `spec` is None when the model came from there."""
     opts = options or SceneOptions()
+    key = model_cache.scene_key(cell, design, design_file, opts) if model_cache.enabled() else None
+    model = None if key is None else model_cache.load(key)
+    spec = None
+    if model is None:
+        spec = _scene_spec(cell, design, design_file, opts)
+        model = spec.compile()
+        if key is not None:
+            model_cache.save(key, model)
+    return _scene(cell, design, spec, model)
+
+
+def _scene_spec(cell: Cell, design: Design | None, design_file: Path | None, opts: SceneOptions) -> mujoco.MjSpec:
     spec = mujoco.MjSpec()
     spec.modelname = cell.name
     spec.visual.global_.offwidth, spec.visual.global_.offheight = opts.offscreen
@@ -336,7 +357,6 @@ def build_scene(cell: Cell, design: Design | None = None, design_file: Path | No
         base_link = r.base * RZ_PI
         frame = wb.add_frame(pos=list(base_link.position), quat=list(base_link.quaternion))
         frame.attach_body(_arm_spec(cell, r.id, opts).body("base_link"), f"{r.id}/", "")
-    names: list[str] = []
     if design is not None:
         dfile = design_file or design.source
         if dfile is None:
@@ -345,14 +365,17 @@ def build_scene(cell: Cell, design: Design | None = None, design_file: Path | No
             mesh = _add_trimesh(spec, f"part_{p.id}", part_mesh(design, Path(dfile), p))
             b = wb.add_body(name=f"part/{p.id}", mocap=True, pos=list(HIDDEN.position))
             b.add_geom(name=f"part/{p.id}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh, rgba=list(opts.part_rgba))
-            names.append(b.name)
         for fa in design.fasteners:
-            names.append(_add_screw(spec, f"screw/{fa.id}", fa.model, opts))
+            _add_screw(spec, f"screw/{fa.id}", fa.model, opts)
     bit_model = design.fasteners[0].model if design is not None and design.fasteners else "M5x10"
     for r in cell.robots:
         if r.tool and cell.tool(r.tool).kind == "screwdriver":
-            names.append(_add_screw(spec, f"bit/{r.tool}", bit_model, opts))
-    model = spec.compile()
+            _add_screw(spec, f"bit/{r.tool}", bit_model, opts)
+    return spec  # its mocap bodies are `mocap_names(cell, design)`, in that order
+
+
+def _scene(cell: Cell, design: Design | None, spec: mujoco.MjSpec | None, model: mujoco.MjModel) -> CellScene:
+    names = mocap_names(cell, design)
     data = mujoco.MjData(model)
     qpos_adr = {r.id: np.array([model.jnt_qposadr[model.joint(f"{r.id}/{j}").id] for j in JOINT_NAMES])
                 for r in cell.robots}

@@ -1,0 +1,198 @@
+"""Compiled MuJoCo models of the twin's scene kept between runs, keyed by the content of their inputs.
+
+Compiling the cell's scene (`scene.build_scene`) costs ~0.5 s, most of it MuJoCo decoding the
+UR5e's visual OBJ meshes and building their bounding-volume trees; loading the compiled model
+from MuJoCo's binary format (`mujoco.mj_saveModel`, `MjModel.from_binary_path`) costs ~0.1 s.
+So the compiled model is kept in the user's cache folder
+(`$XDG_CACHE_HOME/auto-assembly/scene-models`, else `~/.cache/...`; mode 0700, owned by the
+user, as the replay's decimated meshes are kept) under a SHA-256 of everything it is built
+from (`scene_key`): the cell and the design as parsed (every field), the bytes of every mesh
+file they name, the UR5e and 2F-85 URDFs with the bytes of every file they name, the
+`SceneOptions`, the source of the modules that build the scene, and the versions of MuJoCo,
+trimesh, numpy and pinocchio. Changing any of them is a new key, so an entry is never reused
+for other inputs.
+
+An entry (`<key>.mjb`) is written atomically (`fcm.files.write_atomic`: a reader sees the
+whole file or none, so concurrent runs do not see each other's half-written files); an entry
+that MuJoCo does not load, or warns about while loading (a truncated or foreign file), is
+removed and the model compiled again. Only the
+`MAX_ENTRIES` most recently used entries are kept (each is ~50 MB for the paper cell).
+`AUTO_ASSEMBLY_MESH_CACHE=0` turns this cache off, with the replay's mesh cache.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+from collections.abc import Iterable
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from fcm.cell import Cell
+from fcm.design import Design
+from fcm.files import write_atomic
+
+CACHE_VERSION = 1
+"""Part of every key: raise it when the cached content's meaning changes."""
+MAX_ENTRIES = 6
+"""Compiled models kept in the cache folder (least recently used removed first)."""
+FOLDER = "scene-models"
+"""The cache folder's name."""
+SWITCH = "AUTO_ASSEMBLY_MESH_CACHE"
+"""Environment variable: "0" turns the caches of derived geometry off."""
+
+
+def enabled() -> bool:
+    """False when `AUTO_ASSEMBLY_MESH_CACHE=0`."""
+    return os.environ.get(SWITCH) != "0"
+
+
+def cache_folder(name: str) -> Path | None:
+    """`name` in the user's own cache folder (created with mode 0700), or None if there is
+    none, it is not the user's, or others may write to it."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    folder = Path(base) / "auto-assembly" / name
+    try:
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+        st = folder.stat()
+        if st.st_uid != os.getuid() or st.st_mode & 0o022:
+            return None
+    except OSError:
+        return None
+    return folder
+
+
+class Key:
+    """A SHA-256 of a scene's inputs, fed in order (each item length-prefixed)."""
+
+    def __init__(self) -> None:
+        self._h = hashlib.sha256(f"scene-model|{CACHE_VERSION}".encode())
+
+    def add(self, label: str, data: bytes | str) -> None:
+        raw = data.encode("utf-8") if isinstance(data, str) else data
+        self._h.update(f"|{label}:{len(raw)}|".encode())
+        self._h.update(raw)
+
+    def add_file(self, path: Path) -> None:
+        """The file's name and bytes (OSError if it cannot be read)."""
+        self.add(f"file {path}", path.read_bytes())
+
+    def hexdigest(self) -> str:
+        return self._h.hexdigest()[:40]
+
+
+URDF_FILE = re.compile(r'filename="([^"]+)"')
+
+
+def add_urdf(key: Key, urdf: Path) -> None:
+    """A URDF's text and every file it names (relative to its folder or `package://`-free absolute)."""
+    text = urdf.read_text(encoding="utf-8")
+    key.add(f"urdf {urdf}", text)
+    for name in sorted(set(URDF_FILE.findall(text))):
+        name = name.removeprefix("file://")
+        key.add_file((urdf.parent / name).resolve())
+
+
+def add_sources(key: Key, modules: Iterable[object]) -> None:
+    """The source text of each module (`__file__`)."""
+    for m in modules:
+        f = getattr(m, "__file__", None)
+        if f is None:
+            raise OSError(f"module {m!r} has no source file")
+        key.add_file(Path(f))
+
+
+def load(key: str) -> mujoco.MjModel | None:
+    """The cached model of `key`, or None (no cache, no entry, or an entry MuJoCo refuses or
+    warns about while loading: then it is removed, to be written again)."""
+    folder = cache_folder(FOLDER) if enabled() else None
+    if folder is None:
+        return None
+    path = folder / f"{key}.mjb"
+    if not path.is_file():
+        return None
+    warned: list[str] = []
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(warned.append)  # a truncated file warns (and fails); keep stderr clean
+    try:
+        model = mujoco.MjModel.from_binary_path(str(path))
+    except ValueError:
+        model = None
+    except OSError:  # removed meanwhile (another process pruned it)
+        return None
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    if model is None or warned:
+        path.unlink(missing_ok=True)
+        return None
+    try:
+        os.utime(path)  # most recently used
+    except OSError:
+        pass
+    return model
+
+
+def save(key: str, model: mujoco.MjModel) -> None:
+    """Keep `model` under `key` (atomic write; errors writing are ignored: the cache is optional)."""
+    folder = cache_folder(FOLDER) if enabled() else None
+    if folder is None:
+        return
+    buf = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
+    mujoco.mj_saveModel(model, None, buf)
+    try:
+        write_atomic(folder / f"{key}.mjb", buf.tobytes())
+        _prune(folder)
+    except OSError:
+        pass
+
+
+def _prune(folder: Path) -> None:
+    def used(p: Path) -> float:
+        try:
+            return p.stat().st_mtime
+        except OSError:
+            return 0.0
+
+    entries = sorted(folder.glob("*.mjb"), key=used, reverse=True)
+    for p in entries[MAX_ENTRIES:]:
+        p.unlink(missing_ok=True)
+
+
+def scene_key(cell: Cell, design: Design | None, design_file: Path | None, options: object) -> str | None:
+    """The key of `scene.build_scene(cell, design, design_file, options)`'s model, or None
+    if an input cannot be read (then the scene is built, and reports the error itself)."""
+    import airo_models
+    import pinocchio
+    import trimesh
+
+    from abilities.motion_planner import collision, world
+    from abilities.sim import fingers, scene
+    from fcm import mesh, pose
+    from fcm.limits import LimitConfigError, limits
+
+    try:
+        k = Key()
+        k.add("versions", f"{mujoco.__version__}|{trimesh.__version__}|{np.__version__}|{pinocchio.__version__}")
+        add_sources(k, (scene, fingers, collision, world, mesh, pose))
+        k.add("options", repr(options))
+        k.add("limits", repr(limits()))
+        k.add("cell", cell.model_dump_json())
+        base = cell.source.parent if cell.source else Path.cwd()
+        for tool in cell.tools:
+            if tool.mesh:
+                k.add_file((base / tool.mesh).resolve())
+        add_urdf(k, Path(airo_models.get_urdf_path("ur5e")))
+        add_urdf(k, Path(airo_models.get_urdf_path("robotiq_2f_85")))
+        if design is not None:
+            dfile = design_file or design.source
+            if dfile is None:
+                return None
+            k.add("design", design.model_dump_json())
+            for p in design.parts:
+                k.add_file(mesh.mesh_path(Path(dfile), p))
+    except (OSError, ValueError, LimitConfigError):
+        return None
+    return k.hexdigest()
