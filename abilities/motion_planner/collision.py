@@ -94,12 +94,21 @@ def robotiq_2f85_mount(tcp: np.ndarray) -> np.ndarray:
 
 
 @cache
+def robotiq_2f85_model() -> tuple[pin.Model, pin.GeometryModel]:
+    """The Robotiq 2F-85 URDF (airo-models) in pinocchio with its collision geometry, loaded
+    once per process and shared (the planner's gripper here, the twin's fingers in
+    `abilities.sim.fingers`): read it, do not change it."""
+    urdf = airo_models.get_urdf_path("robotiq_2f_85")
+    model = pin.buildModelFromUrdf(urdf)
+    return model, pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(Path(urdf).parent)])
+
+
+@cache
 def robotiq_2f85_mesh() -> trimesh.Trimesh:
     """The Robotiq 2F-85 collision geometry (open) in its URDF base frame [m] (on the flange
     by `robotiq_2f85_mount`)."""
     urdf = airo_models.get_urdf_path("robotiq_2f_85")
-    model = pin.buildModelFromUrdf(urdf)
-    geom = pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(Path(urdf).parent)])
+    model, geom = robotiq_2f85_model()
     data, gdata = model.createData(), pin.GeometryData(geom)
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     pin.updateGeometryPlacements(model, data, geom, gdata)

@@ -22,15 +22,18 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cache
-from pathlib import Path
 
-import airo_models
 import fcl
 import numpy as np
 import pinocchio as pin
 import trimesh
 
-from abilities.motion_planner.collision import GRIPPER_TURN, load_mesh, robotiq_2f85_mount
+from abilities.motion_planner.collision import (
+    GRIPPER_TURN,
+    load_mesh,
+    robotiq_2f85_model,
+    robotiq_2f85_mount,
+)
 from planning.liaison import fcl_model
 from planning.sweep import overlap_depth
 
@@ -61,9 +64,7 @@ def _joints(q: float) -> np.ndarray:
 
 @cache
 def _model() -> tuple[pin.Model, pin.GeometryModel, dict[str, trimesh.Trimesh]]:
-    urdf = airo_models.get_urdf_path("robotiq_2f_85")
-    model = pin.buildModelFromUrdf(urdf)
-    geom = pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(Path(urdf).parent)])
+    model, geom = robotiq_2f85_model()
     local = {}
     for go in geom.geometryObjects:
         link = model.frames[go.parentFrame].name

@@ -17,7 +17,7 @@ whole file or none, so concurrent runs do not see each other's half-written file
 that MuJoCo does not load, or warns about while loading (a truncated or foreign file), is
 removed and the model compiled again. Only the
 `MAX_ENTRIES` most recently used entries are kept (each is ~50 MB for the paper cell).
-`AUTO_ASSEMBLY_MESH_CACHE=0` turns this cache off, with the replay's mesh cache.
+`AUTO_ASSEMBLY_MESH_CACHE=0` turns this cache off, with the other caches of `fcm.cache`.
 """
 
 from __future__ import annotations
@@ -31,6 +31,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from fcm.cache import cache_folder
 from fcm.cell import Cell
 from fcm.design import Design
 from fcm.files import write_atomic
@@ -41,28 +42,6 @@ MAX_ENTRIES = 6
 """Compiled models kept in the cache folder (least recently used removed first)."""
 FOLDER = "scene-models"
 """The cache folder's name."""
-SWITCH = "AUTO_ASSEMBLY_MESH_CACHE"
-"""Environment variable: "0" turns the caches of derived geometry off."""
-
-
-def enabled() -> bool:
-    """False when `AUTO_ASSEMBLY_MESH_CACHE=0`."""
-    return os.environ.get(SWITCH) != "0"
-
-
-def cache_folder(name: str) -> Path | None:
-    """`name` in the user's own cache folder (created with mode 0700), or None if there is
-    none, it is not the user's, or others may write to it."""
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = Path(base) / "auto-assembly" / name
-    try:
-        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
-        st = folder.stat()
-        if st.st_uid != os.getuid() or st.st_mode & 0o022:
-            return None
-    except OSError:
-        return None
-    return folder
 
 
 class Key:
@@ -108,7 +87,7 @@ def add_sources(key: Key, modules: Iterable[object]) -> None:
 def load(key: str) -> mujoco.MjModel | None:
     """The cached model of `key`, or None (no cache, no entry, or an entry MuJoCo refuses or
     warns about while loading: then it is removed, to be written again)."""
-    folder = cache_folder(FOLDER) if enabled() else None
+    folder = cache_folder(FOLDER)
     if folder is None:
         return None
     path = folder / f"{key}.mjb"
@@ -137,7 +116,7 @@ def load(key: str) -> mujoco.MjModel | None:
 
 def save(key: str, model: mujoco.MjModel) -> None:
     """Keep `model` under `key` (atomic write; errors writing are ignored: the cache is optional)."""
-    folder = cache_folder(FOLDER) if enabled() else None
+    folder = cache_folder(FOLDER)
     if folder is None:
         return
     buf = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)

@@ -16,12 +16,8 @@ from __future__ import annotations
 
 import base64
 import hashlib
-import io
 import math
-import os
-import zipfile
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
@@ -30,7 +26,7 @@ import trimesh
 from abilities.sim.failure import PART_COLOURS
 from abilities.sim.render import framing_view
 from abilities.sim.scene import HIDDEN, CellScene
-from fcm.files import write_atomic
+from fcm.cache import cache_folder, load_arrays, save_arrays
 
 REPLAY_VERSION = 1
 """Version of the dict `PoseRecorder.replay` returns."""
@@ -135,49 +131,26 @@ def _mesh(scene: CellScene, k: int, faces: int, done: dict[bytes, tuple[str, str
     return {"name": m.mesh(k).name, "vertices": verts, "faces": tris}
 
 
-def _cache_folder() -> Path | None:
-    """The user's own cache folder for decimated meshes (as `pl_lang.parser` keeps Lark's
-    tables: mode 0700, owned by the user), or None if there is none."""
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    folder = Path(base) / "auto-assembly" / "replay-meshes"
-    try:
-        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
-        st = folder.stat()
-        if st.st_uid != os.getuid() or st.st_mode & 0o022:
-            return None
-    except OSError:
-        return None
-    return folder
-
-
 def decimated(v: np.ndarray, f: np.ndarray, faces: int) -> tuple[np.ndarray, np.ndarray]:
     """Vertices and triangles of the mesh (`v`, `f`) decimated towards `faces` triangles
     (trimesh's quadric decimation, ~0.1-0.2 s for a UR5e link). The result depends only on
     the input, so it is kept between runs in the user's cache folder, keyed by a SHA-256
     of the input, the face count and the versions of trimesh and fast_simplification (an
     unreadable or missing entry is computed again; `AUTO_ASSEMBLY_MESH_CACHE=0`: no cache)."""
-    folder = None if os.environ.get("AUTO_ASSEMBLY_MESH_CACHE") == "0" else _cache_folder()
-    path = None
+    folder = cache_folder("replay-meshes")
+    key = ""
     if folder is not None:
         import fast_simplification
 
         h = hashlib.sha256(np.ascontiguousarray(v).tobytes() + b"|" + np.ascontiguousarray(f).tobytes())
         h.update(f"|{faces}|{trimesh.__version__}|{getattr(fast_simplification, '__version__', '')}".encode())
-        path = folder / f"{h.hexdigest()[:32]}.npz"
-        try:
-            with np.load(path, allow_pickle=False) as z:
-                return z["v"], z["f"]
-        except (OSError, KeyError, ValueError, EOFError, zipfile.BadZipFile):
-            pass  # not there, or not readable: computed (and written) again
+        key = h.hexdigest()[:32]
+        hit = load_arrays(folder, key, ("v", "f"))
+        if hit is not None:
+            return hit[0], hit[1]
     tm = trimesh.Trimesh(v, f, process=True).simplify_quadric_decimation(face_count=faces)
     out_v, out_f = np.asarray(tm.vertices), np.asarray(tm.faces)
-    if path is not None:
-        buf = io.BytesIO()
-        np.savez(buf, v=out_v, f=out_f)
-        try:
-            write_atomic(path, buf.getvalue())
-        except OSError:
-            pass
+    save_arrays(folder, key, v=out_v, f=out_f)  # (folder None: no cache)
     return out_v, out_f
 
 

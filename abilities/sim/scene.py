@@ -40,6 +40,7 @@ from abilities.motion_planner.collision import SCREWDRIVER_CLEARANCE, SCREWDRIVE
 from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.world import WorldOptions
 from abilities.sim import fingers, model_cache
+from fcm.cache import enabled as cache_enabled
 from fcm.cell import Cell, Tool
 from fcm.design import Design
 from fcm.mesh import load_mesh, part_mesh
@@ -297,7 +298,7 @@ def build_scene(cell: Cell, design: Design | None = None, design_file: Path | No
     The compiled model is kept between runs (`model_cache`, keyed by the content of every
     input); `spec` is None when the model came from there."""
     opts = options or SceneOptions()
-    key = model_cache.scene_key(cell, design, design_file, opts) if model_cache.enabled() else None
+    key = model_cache.scene_key(cell, design, design_file, opts) if cache_enabled() else None
     model = None if key is None else model_cache.load(key)
     spec = None
     if model is None:

@@ -108,6 +108,7 @@ class SimServices(ToolServices, FrameServices):
         self._trajs: dict[int, tuple[list[list[float]], Trajectory]] = {}
         self._geometry: PartGeometry | None = None
         self._meshes: dict[str, trimesh.Trimesh] = {}
+        self._mesh_files: dict[str, str] = {}  # part id -> its mesh file, resolved once (cell_state)
         self.handlers: dict[str, Callable[[Mapping[str, Any], float], Result]] = {
             n[3:]: getattr(self, n) for n in dir(self) if n.startswith("do_")}
 
@@ -150,7 +151,9 @@ class SimServices(ToolServices, FrameServices):
         contacts between parts that are both in the cell."""
         d, parts = self.ctx.design, []
         for p in self.twin.parts.values():
-            parts.append(PartState(id=p.id, mesh=str(mesh_path(self.design_file, d.part(p.id))), scale=d.unit_scale,
+            if p.id not in self._mesh_files:
+                self._mesh_files[p.id] = str(mesh_path(self.design_file, d.part(p.id)))
+            parts.append(PartState(id=p.id, mesh=self._mesh_files[p.id], scale=d.unit_scale,
                                    pose=self.twin.part_pose(p.id, t), attached_to=p.tool,
                                    held_in=p.jig if p.tool else None))
         allowed = [(a, b) for j in d.joints for a, b in [j.parts] if a in self.twin.parts and b in self.twin.parts]
