@@ -67,3 +67,45 @@ def save_arrays(folder: Path | None, key: str, **arrays: np.ndarray) -> None:
         write_atomic(folder / f"{key}.npz", buf.getvalue())
     except OSError:
         pass
+
+
+def mesh_file_key(path: Path, kind: str) -> str | None:
+    """A SHA-256 naming what a mesh file loads to: `kind` (the loader and its options), the
+    trimesh version, the file's name and bytes, and for an OBJ the bytes of the material files
+    it names (`mtllib`) and of the images those name (`map_*`), which trimesh reads with it.
+    None if the file cannot be read (the loader then reports it)."""
+    import hashlib
+
+    import trimesh
+
+    h = hashlib.sha256(f"{kind}|{trimesh.__version__}|{path.resolve()}|".encode())
+    try:
+        data = path.read_bytes()
+    except OSError:
+        return None
+    h.update(data)
+    if path.suffix.lower() == ".obj":
+        for mtl in _named(path.parent, data, (b"mtllib",)):
+            h.update(f"|{mtl}|".encode())
+            try:
+                text = mtl.read_bytes()
+            except OSError:
+                continue  # a missing material file: trimesh loads without it, as keyed
+            h.update(text)
+            for image in _named(mtl.parent, text, (b"map_",)):
+                h.update(f"|{image}|".encode())
+                try:
+                    h.update(image.read_bytes())
+                except OSError:
+                    pass
+    return h.hexdigest()[:40]
+
+
+def _named(folder: Path, text: bytes, prefixes: tuple[bytes, ...]) -> list[Path]:
+    """Files named on the lines of `text` starting with one of `prefixes` (the last word)."""
+    out = []
+    for line in text.splitlines():
+        line = line.strip()
+        if line.startswith(prefixes) and len(line.split()) > 1:
+            out.append(folder / line.split()[-1].decode("utf-8", errors="replace"))
+    return out

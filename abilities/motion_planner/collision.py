@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 import trimesh
 
+from fcm.cache import cache_folder, load_arrays, mesh_file_key, save_arrays
 from fcm.cell import Cell, Tool
 
 SCREWDRIVER_RADIUS = 0.03
@@ -36,6 +37,10 @@ class Shape:
 
     geometry: fcl.CollisionGeometry
     local: np.ndarray
+
+
+LOADED_MESHES = "loaded-meshes"
+"""The `fcm.cache` folder of the triangles trimesh loads from mesh files (`load_mesh`)."""
 
 
 def to_transform(m: np.ndarray) -> fcl.Transform:
@@ -65,10 +70,19 @@ def bvh_mesh(model: fcl.BVHModel) -> trimesh.Trimesh:
 
 @cache
 def load_mesh(path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> trimesh.Trimesh:
-    """A mesh file as one trimesh, scaled to metres; cached."""
-    m = trimesh.load(path, force="mesh")
-    if not isinstance(m, trimesh.Trimesh) or len(m.faces) == 0:
-        raise ValueError(f"{path}: not a triangle mesh")
+    """A mesh file as one trimesh, scaled to metres; cached in the process, and the triangles
+    trimesh loads from the file also between runs (`fcm.cache`, keyed by the file's content)."""
+    folder = cache_folder(LOADED_MESHES)
+    key = None if folder is None else mesh_file_key(Path(path), "collision.load_mesh")
+    hit = None if key is None else load_arrays(folder, key, ("v", "f"))
+    if hit is not None:
+        m = trimesh.Trimesh(hit[0], hit[1], process=False)  # the vertices and faces trimesh.load gave
+    else:
+        m = trimesh.load(path, force="mesh")
+        if not isinstance(m, trimesh.Trimesh) or len(m.faces) == 0:
+            raise ValueError(f"{path}: not a triangle mesh")
+        if key is not None:
+            save_arrays(folder, key, v=np.asarray(m.vertices), f=np.asarray(m.faces))
     m = m.copy()
     m.apply_scale(scale)
     return m
