@@ -71,14 +71,15 @@ def save_arrays(folder: Path | None, key: str, **arrays: np.ndarray) -> None:
 
 def mesh_file_key(path: Path, kind: str) -> str | None:
     """A SHA-256 naming what a mesh file loads to: `kind` (the loader and its options), the
-    trimesh version, the file's name and bytes, and for an OBJ the bytes of the material files
-    it names (`mtllib`) and of the images those name (`map_*`), which trimesh reads with it.
-    None if the file cannot be read (the loader then reports it)."""
+    trimesh version, the file's suffix (its format) and bytes, and for an OBJ the bytes of the
+    material files it names (`mtllib`) and of the images those name (`map_*`), which trimesh
+    reads with it. Not the file's folder: a copy loads the same. None if the file cannot be
+    read (the loader then reports it)."""
     import hashlib
 
     import trimesh
 
-    h = hashlib.sha256(f"{kind}|{trimesh.__version__}|{path.resolve()}|".encode())
+    h = hashlib.sha256(f"{kind}|{trimesh.__version__}|{path.suffix.lower()}|".encode())
     try:
         data = path.read_bytes()
     except OSError:
@@ -86,14 +87,14 @@ def mesh_file_key(path: Path, kind: str) -> str | None:
     h.update(data)
     if path.suffix.lower() == ".obj":
         for mtl in _named(path.parent, data, (b"mtllib",)):
-            h.update(f"|{mtl}|".encode())
+            h.update(f"|{mtl.name}|".encode())
             try:
                 text = mtl.read_bytes()
             except OSError:
                 continue  # a missing material file: trimesh loads without it, as keyed
             h.update(text)
             for image in _named(mtl.parent, text, (b"map_",)):
-                h.update(f"|{image}|".encode())
+                h.update(f"|{image.name}|".encode())
                 try:
                     h.update(image.read_bytes())
                 except OSError:

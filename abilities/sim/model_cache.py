@@ -7,7 +7,7 @@ So the compiled model is kept in the user's cache folder
 (`$XDG_CACHE_HOME/auto-assembly/scene-models`, else `~/.cache/...`; mode 0700, owned by the
 user, as the replay's decimated meshes are kept) under a SHA-256 of everything it is built
 from (`scene_key`): the cell and the design as parsed (every field), the bytes of every mesh
-file they name, the UR5e and 2F-85 URDFs with the bytes of every file they name, the
+file they name (the bytes, not the paths: a copy of the same files shares the entry), the UR5e and 2F-85 URDFs with the bytes of every file they name, the
 `SceneOptions`, the source of the modules that build the scene, and the versions of MuJoCo,
 trimesh, numpy and pinocchio. Changing any of them is a new key, so an entry is never reused
 for other inputs.
@@ -55,9 +55,11 @@ class Key:
         self._h.update(f"|{label}:{len(raw)}|".encode())
         self._h.update(raw)
 
-    def add_file(self, path: Path) -> None:
-        """The file's name and bytes (OSError if it cannot be read)."""
-        self.add(f"file {path}", path.read_bytes())
+    def add_file(self, label: str, path: Path) -> None:
+        """The file's bytes, under `label` (OSError if it cannot be read). Not its path: the
+        model depends on the content only, so a copy of the same inputs elsewhere (a test's
+        temporary folder, another checkout) finds the same entry."""
+        self.add(label, path.read_bytes())
 
     def hexdigest(self) -> str:
         return self._h.hexdigest()[:40]
@@ -69,10 +71,9 @@ URDF_FILE = re.compile(r'filename="([^"]+)"')
 def add_urdf(key: Key, urdf: Path) -> None:
     """A URDF's text and every file it names (relative to its folder or `package://`-free absolute)."""
     text = urdf.read_text(encoding="utf-8")
-    key.add(f"urdf {urdf}", text)
+    key.add(f"urdf {urdf.name}", text)
     for name in sorted(set(URDF_FILE.findall(text))):
-        name = name.removeprefix("file://")
-        key.add_file((urdf.parent / name).resolve())
+        key.add_file(f"urdf file {name}", (urdf.parent / name.removeprefix("file://")).resolve())
 
 
 def add_sources(key: Key, modules: Iterable[object]) -> None:
@@ -81,7 +82,7 @@ def add_sources(key: Key, modules: Iterable[object]) -> None:
         f = getattr(m, "__file__", None)
         if f is None:
             raise OSError(f"module {m!r} has no source file")
-        key.add_file(Path(f))
+        key.add_file(f"module {getattr(m, '__name__', '')}", Path(f))
 
 
 def load(key: str) -> mujoco.MjModel | None:
@@ -162,7 +163,7 @@ def scene_key(cell: Cell, design: Design | None, design_file: Path | None, optio
         base = cell.source.parent if cell.source else Path.cwd()
         for tool in cell.tools:
             if tool.mesh:
-                k.add_file((base / tool.mesh).resolve())
+                k.add_file(f"tool mesh {tool.id}", (base / tool.mesh).resolve())
         add_urdf(k, Path(airo_models.get_urdf_path("ur5e")))
         add_urdf(k, Path(airo_models.get_urdf_path("robotiq_2f_85")))
         if design is not None:
@@ -171,7 +172,7 @@ def scene_key(cell: Cell, design: Design | None, design_file: Path | None, optio
                 return None
             k.add("design", design.model_dump_json())
             for p in design.parts:
-                k.add_file(mesh.mesh_path(Path(dfile), p))
+                k.add_file(f"part mesh {p.id}", mesh.mesh_path(Path(dfile), p))
     except (OSError, ValueError, LimitConfigError):
         return None
     return k.hexdigest()

@@ -114,6 +114,12 @@ def test_a_corrupt_entry_is_compiled_again(tmp_path: Path, cache: Path, capfd: p
     assert _scene(folder).spec is None
 
 
+def test_a_copy_of_the_inputs_shares_the_entry(tmp_path: Path, cache: Path) -> None:
+    assert _scene(_example(tmp_path)).spec is not None
+    moved = _example(tmp_path / "elsewhere")  # the same files in another folder
+    assert _scene(moved).spec is None and len(_entries(cache)) == 1
+
+
 def test_cache_switched_off(tmp_path: Path, cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("AUTO_ASSEMBLY_MESH_CACHE", "0")
     folder = _example(tmp_path)
