@@ -25,10 +25,12 @@ from abilities.sim.context import SimContext, SimSetupError, load_context, plann
 from abilities.sim.errors import PartCollision, ToolCollision
 from abilities.sim.failure import Failure, describe
 from abilities.sim.fingers import max_opening
-from abilities.sim.recording import PoseRecorder, Samplers
+from abilities.sim.model_cache import replay_layout
+from abilities.sim.recording import REPLAY_MESH_FACES, PoseRecorder, Samplers
 from abilities.sim.scene import CellScene, SceneOptions, build_scene
 from abilities.sim.services import MotionCollision, SimError, SimOptions, SimServices
 from abilities.sim.twin import pose_from_list
+from fcm.cache import enabled as cache_enabled
 from fcm.errors import FCMError
 from fcm.files import OutsideOutputFolder, confined
 from fcm.pose import Pose
@@ -79,7 +81,9 @@ class SimBackend:
         self.video = None if video is None else Path(video)
         if (self.video is not None) and scene_options is None:  # decimated robot meshes: fast frames
             self.scene_options = SceneOptions(max_mesh_faces=VIDEO_MESH_FACES)
-        self.samplers = Samplers(self._raw_scene, self.sync)
+        self._pose_scene: CellScene | None = None
+        """The poses-only scene the replay is sampled on while nothing draws (`record_replay`)."""
+        self.samplers = Samplers(self._sample_scene, self.sync)
         self._recorder: PoseRecorder | None = None
         self._failure: Failure | None = None
         self._failure_call = 0  # the call whose error `_failure` describes
@@ -227,7 +231,13 @@ class SimBackend:
     def record_replay(self, rate: float) -> None:
         """Record the poses of the moving bodies at `rate` [Hz] of simulated time from now on."""
         if self._recorder is None:
-            self._recorder = PoseRecorder(self._raw_scene(), rate)
+            if self._scene is None and cache_enabled():  # nothing drawn yet: the poses-only scene (~0.1 MB, not ~50)
+                c = self.ctx
+                self._pose_scene = build_scene(c.cell, c.design, options=self.scene_options, poses_only=True)
+                layout = replay_layout(self._pose_scene.inputs_key, self._raw_scene, REPLAY_MESH_FACES)
+                self._recorder = PoseRecorder(self._pose_scene, rate, layout=layout)
+            else:
+                self._recorder = PoseRecorder(self._raw_scene(), rate)
             self.samplers.add(self._recorder, self._time.now)
 
     def replay(self) -> dict[str, Any] | None:
@@ -265,6 +275,11 @@ class SimBackend:
         scene = self._raw_scene()
         self.sync(scene)
         return scene
+
+    def _sample_scene(self) -> CellScene:
+        """The scene the samplers see: the full one once built (something draws), else the
+        poses-only one (the same bodies, so the same poses)."""
+        return self._pose_scene if self._scene is None and self._pose_scene is not None else self._raw_scene()
 
     def _raw_scene(self) -> CellScene:
         if self._scene is None:

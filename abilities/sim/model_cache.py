@@ -23,10 +23,12 @@ removed and the model compiled again. Only the
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import re
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import mujoco
 import numpy as np
@@ -36,9 +38,12 @@ from fcm.cell import Cell
 from fcm.design import Design
 from fcm.files import write_atomic
 
+if TYPE_CHECKING:
+    from abilities.sim.scene import CellScene
+
 CACHE_VERSION = 1
 """Part of every key: raise it when the cached content's meaning changes."""
-MAX_ENTRIES = 6
+MAX_ENTRIES = 8
 """Compiled models kept in the cache folder (least recently used removed first)."""
 FOLDER = "scene-models"
 """The cache folder's name."""
@@ -83,6 +88,14 @@ def add_sources(key: Key, modules: Iterable[object]) -> None:
         if f is None:
             raise OSError(f"module {m!r} has no source file")
         key.add_file(f"module {getattr(m, '__name__', '')}", Path(f))
+
+
+def derived_key(key: str, what: str) -> str:
+    """The key of something else computed from the same inputs as `key` (`what` names it)."""
+    k = Key()
+    k.add("derived from", key)
+    k.add("what", what)
+    return k.hexdigest()
 
 
 def load(key: str) -> mujoco.MjModel | None:
@@ -176,3 +189,46 @@ def scene_key(cell: Cell, design: Design | None, design_file: Path | None, optio
     except (OSError, ValueError, LimitConfigError):
         return None
     return k.hexdigest()
+
+
+LAYOUTS = "replay-layouts"
+"""The cache folder of the replay's layouts (`recording.replay_layout`, JSON)."""
+LAYOUT_FIELDS = ("meshes", "geoms", "bodies", "camera", "body_ids", "moving_ids")
+
+
+def replay_layout(scene_key: str | None, full: Callable[[], CellScene], mesh_faces: int) -> dict[str, Any]:
+    """`recording.replay_layout(full(), mesh_faces)`, kept between runs under a key derived
+    from `scene_key` (the full scene's inputs, `CellScene.inputs_key`), the face count and the
+    source of the modules that make the layout; `full` is called only when it is not there
+    (or unreadable: then computed and written again). `scene_key` None: no cache."""
+    import fast_simplification
+    import trimesh
+
+    from abilities.sim import failure, recording, render
+
+    folder = None if scene_key is None else cache_folder(LAYOUTS)
+    path = None
+    if folder is not None:
+        k = Key()
+        k.add("scene", scene_key or "")
+        k.add("layout", f"{recording.REPLAY_VERSION}|{mesh_faces}|{trimesh.__version__}|"
+                        f"{getattr(fast_simplification, '__version__', '')}")
+        try:
+            add_sources(k, (recording, render, failure))
+        except OSError:
+            folder = None
+        path = None if folder is None else folder / f"{k.hexdigest()}.json"
+    if path is not None:
+        try:
+            lay = json.loads(path.read_text(encoding="utf-8"))
+            if isinstance(lay, dict) and all(f in lay for f in LAYOUT_FIELDS):
+                return lay
+        except (OSError, ValueError):
+            pass  # not there, or not readable: computed (and written) again
+    lay = recording.replay_layout(full(), mesh_faces)
+    if path is not None:
+        try:
+            write_atomic(path, json.dumps(lay))
+        except OSError:
+            pass
+    return lay

@@ -155,17 +155,24 @@ def decimated(v: np.ndarray, f: np.ndarray, faces: int) -> tuple[np.ndarray, np.
 
 
 class PoseRecorder:
-    """The poses of the scene's moving bodies at `rate` [Hz] of simulated time."""
+    """The poses of the scene's moving bodies at `rate` [Hz] of simulated time.
 
-    def __init__(self, scene: CellScene, rate: float = REPLAY_RATE, mesh_faces: int = REPLAY_MESH_FACES) -> None:
+    `layout`: `replay_layout` of the full scene, computed before (`cached_layout`); then
+    `scene` may be the poses-only scene of the same inputs (`build_scene(poses_only=True)`:
+    the same bodies, so the same poses), and is what the recorder is then sampled on."""
+
+    def __init__(self, scene: CellScene, rate: float = REPLAY_RATE, mesh_faces: int = REPLAY_MESH_FACES,
+                 layout: dict[str, Any] | None = None) -> None:
         self.rate, self.mesh_faces = rate, mesh_faces
-        m = scene.model
-        geoms = [g for g in range(m.ngeom) if _shown(scene, g)]
-        with_geoms = sorted({int(m.geom_bodyid[g]) for g in geoms})
-        self.moving = [b for b in with_geoms if m.body_weldid[b] != 0 or m.body_mocapid[b] >= 0]
+        lay = replay_layout(scene, mesh_faces) if layout is None else layout
+        self.moving: list[int] = list(lay["moving_ids"])
         self.times: list[float] = []
         self._poses: list[np.ndarray] = []
-        self._geometry = self._export(scene, geoms, with_geoms)
+        scene.forward()
+        d = scene.data
+        bodies = [{"name": b["name"], "moving": b["moving"], "pose": _r([*d.xpos[i], *d.xquat[i]])}
+                  for i, b in zip(lay["body_ids"], lay["bodies"], strict=True)]
+        self._geometry = {"meshes": lay["meshes"], "geoms": lay["geoms"], "bodies": bodies, "camera": lay["camera"]}
 
     def sample(self, t: float, scene: CellScene) -> None:
         d = scene.data
@@ -174,37 +181,6 @@ class PoseRecorder:
 
     def close(self) -> None:
         pass
-
-    def _export(self, scene: CellScene, geoms: list[int], bodies: list[int]) -> dict[str, Any]:
-        m, d = scene.model, scene.data
-        scene.forward()
-        meshes: dict[int, int] = {}
-        exported: dict[bytes, tuple[str, str]] = {}
-        out_meshes: list[dict[str, Any]] = []
-        out_geoms: list[dict[str, Any]] = []
-        colours = {} if scene.design is None else \
-            {f"part/{p.id}": PART_COLOURS[i % len(PART_COLOURS)] for i, p in enumerate(scene.design.parts)}
-        for g in geoms:
-            kind = GEOM_KINDS[int(m.geom_type[g])]
-            body_name = m.body(int(m.geom_bodyid[g])).name
-            rgba = (*colours[body_name], 1.0) if body_name in colours else scene.rgba.get(g, m.geom_rgba[g])
-            entry: dict[str, Any] = {"body": bodies.index(int(m.geom_bodyid[g])), "kind": kind,
-                                     "name": m.geom(g).name, "size": _r(m.geom_size[g]),
-                                     "pos": _r(m.geom_pos[g]), "quat": _r(m.geom_quat[g]),
-                                     "rgba": _r(rgba, 3)}
-            if kind == "mesh":
-                k = int(m.geom_dataid[g])
-                if k not in meshes:
-                    meshes[k] = len(out_meshes)
-                    out_meshes.append(_mesh(scene, k, self.mesh_faces, exported))
-                entry["mesh"] = meshes[k]
-            out_geoms.append(entry)
-        out_bodies = [{"name": m.body(b).name, "moving": b in self.moving,
-                       "pose": _r([*d.xpos[b], *d.xquat[b]])} for b in bodies]
-        view = framing_view(scene)
-        camera = {"target": list(view.lookat or (0.0, 0.0, 0.0)), "dist": view.distance,
-                  "az": math.radians(view.azimuth + 180.0), "el": math.radians(-view.elevation)}
-        return {"meshes": out_meshes, "geoms": out_geoms, "bodies": out_bodies, "camera": camera}
 
     def replay(self) -> dict[str, Any]:
         """`version`, `rate` [Hz], `times` [s] (T ticks), `meshes` (float32 vertices [m] and
@@ -220,6 +196,44 @@ class PoseRecorder:
         moving = [names.index(n) for n in (b["name"] for b in g["bodies"] if b["moving"])]
         return {"version": REPLAY_VERSION, "rate": self.rate, "times": _r(self.times, 4), **g,
                 "moving": moving, "tracks": b64(poses, np.float32), "hidden_z": float(HIDDEN.position[2]) + 1.0}
+
+
+def replay_layout(scene: CellScene, mesh_faces: int = REPLAY_MESH_FACES) -> dict[str, Any]:
+    """What the replay keeps of the (full) scene besides poses: `meshes` (decimated towards
+    `mesh_faces` triangles each), `geoms`, `bodies` (name, moving) and `camera` as `replay()`
+    gives them, and `body_ids`, `moving_ids` (the model's body indices of `bodies` and of the
+    moving ones). JSON-serialisable; depends only on the scene's inputs."""
+    m = scene.model
+    geoms = [g for g in range(m.ngeom) if _shown(scene, g)]
+    with_geoms = sorted({int(m.geom_bodyid[g]) for g in geoms})
+    moving = [b for b in with_geoms if m.body_weldid[b] != 0 or m.body_mocapid[b] >= 0]
+    meshes: dict[int, int] = {}
+    exported: dict[bytes, tuple[str, str]] = {}
+    out_meshes: list[dict[str, Any]] = []
+    out_geoms: list[dict[str, Any]] = []
+    colours = {} if scene.design is None else \
+        {f"part/{p.id}": PART_COLOURS[i % len(PART_COLOURS)] for i, p in enumerate(scene.design.parts)}
+    for g in geoms:
+        kind = GEOM_KINDS[int(m.geom_type[g])]
+        body_name = m.body(int(m.geom_bodyid[g])).name
+        rgba = (*colours[body_name], 1.0) if body_name in colours else scene.rgba.get(g, m.geom_rgba[g])
+        entry: dict[str, Any] = {"body": with_geoms.index(int(m.geom_bodyid[g])), "kind": kind,
+                                 "name": m.geom(g).name, "size": _r(m.geom_size[g]),
+                                 "pos": _r(m.geom_pos[g]), "quat": _r(m.geom_quat[g]),
+                                 "rgba": _r(rgba, 3)}
+        if kind == "mesh":
+            k = int(m.geom_dataid[g])
+            if k not in meshes:
+                meshes[k] = len(out_meshes)
+                out_meshes.append(_mesh(scene, k, mesh_faces, exported))
+            entry["mesh"] = meshes[k]
+        out_geoms.append(entry)
+    view = framing_view(scene)
+    camera = {"target": list(view.lookat or (0.0, 0.0, 0.0)), "dist": view.distance,
+              "az": math.radians(view.azimuth + 180.0), "el": math.radians(-view.elevation)}
+    return {"meshes": out_meshes, "geoms": out_geoms, "bodies": [{"name": m.body(b).name, "moving": b in moving}
+                                                                 for b in with_geoms],
+            "camera": camera, "body_ids": with_geoms, "moving_ids": moving}
 
 
 def _shown(scene: CellScene, g: int) -> bool:

@@ -227,6 +227,9 @@ class CellScene:
     """robot id -> (its 2F-85's TCP in the flange frame, finger link -> body id)."""
     _finger_width: dict[str, float] = field(default_factory=dict)
     """robot id -> the width [m] its fingers were last opened to (`set_fingers`)."""
+    inputs_key: str | None = None
+    """`model_cache.scene_key` of the inputs (None without the cache): the same for the full
+    and the poses-only scene of the same inputs."""
 
     def set_fingers(self, robot_id: str, width: float) -> None:
         """Open `robot_id`'s 2F-85 fingers to `width` [m] between the pads (`fingers.py`)."""
@@ -291,22 +294,34 @@ def mocap_names(cell: Cell, design: Design | None) -> list[str]:
 
 
 def build_scene(cell: Cell, design: Design | None = None, design_file: Path | None = None,
-                options: SceneOptions | None = None) -> CellScene:
+                options: SceneOptions | None = None, poses_only: bool = False) -> CellScene:
     """Compile the twin of `cell` with the parts and fasteners of `design` (meshes resolved
     against `design_file`, default `design.source`). Every robot starts at its `home`.
+
+    `poses_only`: the same bodies, joints and mocaps (so the same body poses for the same
+    joints, bit for bit) without any mesh geom: ~0.1 MB instead of ~50 MB for the paper cell,
+    for sampling poses (the replay recording), not for pictures.
 
     The compiled model is kept between runs (`model_cache`, keyed by the content of every
     input); `spec` is None when the model came from there."""
     opts = options or SceneOptions()
-    key = model_cache.scene_key(cell, design, design_file, opts) if cache_enabled() else None
+    inputs = model_cache.scene_key(cell, design, design_file, opts) if cache_enabled() else None
+    key = model_cache.derived_key(inputs, "poses only") if inputs is not None and poses_only else inputs
     model = None if key is None else model_cache.load(key)
     spec = None
     if model is None:
         spec = _scene_spec(cell, design, design_file, opts)
+        if poses_only:
+            for g in [g for g in spec.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH]:
+                spec.delete(g)
+            for m in list(spec.meshes):
+                spec.delete(m)
         model = spec.compile()
         if key is not None:
             model_cache.save(key, model)
-    return _scene(cell, design, spec, model)
+    scene = _scene(cell, design, spec, model)
+    scene.inputs_key = inputs
+    return scene
 
 
 def _scene_spec(cell: Cell, design: Design | None, design_file: Path | None, opts: SceneOptions) -> mujoco.MjSpec:

@@ -1,0 +1,74 @@
+"""The replay sampled on the poses-only scene (`build_scene(poses_only=True)`) with its layout
+kept between runs (`model_cache.replay_layout`): the same poses as the full scene, and the
+same replay file, byte for byte, as the full scene gives with no cache at all."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from sim_fixtures import CELL, EXAMPLE, TOOLING
+
+import abilities.sim  # noqa: F401
+from abilities.sim import recording
+from abilities.sim.scene import build_scene
+from fcm.loaders import load_cell, load_design
+from fcm.pose import Pose
+from vm.cli import main as plvm_main
+
+PROGRAM = Path(__file__).resolve().parents[1] / "programs" / "pick_place_a.pl"
+OPTIONS = ["--backend", "sim", "--backend-option", f"cell={CELL}", "--backend-option",
+           f"design={EXAMPLE / 'design_v2.json'}", "--backend-option", f"tooling={TOOLING}"]
+
+
+@pytest.fixture
+def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    root = tmp_path / "cache"
+    monkeypatch.setenv("XDG_CACHE_HOME", str(root))
+    monkeypatch.delenv("AUTO_ASSEMBLY_MESH_CACHE", raising=False)
+    return root
+
+
+def test_poses_only_scene_has_the_full_scenes_poses(cache: Path) -> None:
+    cell, design = load_cell(CELL), load_design(EXAMPLE / "design_v2.json")
+    full, light = build_scene(cell, design), build_scene(cell, design, poses_only=True)
+    names = [full.model.body(i).name for i in range(full.model.nbody)]
+    assert names == [light.model.body(i).name for i in range(light.model.nbody)]
+    assert light.model.nmesh == 0 and full.model.nmesh > 0 and light.inputs_key == full.inputs_key is not None
+    assert light.mocap == full.mocap and light.qpos_adr.keys() == full.qpos_adr.keys()
+    rng = np.random.default_rng(5)
+    for k in range(4):
+        for s in (full, light):
+            for r, adr in s.qpos_adr.items():
+                s.set_joints(r, rng.uniform(-3, 3, 6) if s is full else full.data.qpos[adr])
+            s.set_part("A", Pose.from_xyz_rpy(0.1 * k, 0.2, 0.8, 0.3, 0.0, 0.5))
+            s.set_fingers("ur_right", 0.01 + 0.02 * k)
+            s.forward()
+        np.testing.assert_array_equal(full.data.xpos, light.data.xpos)
+        np.testing.assert_array_equal(full.data.xquat, light.data.xquat)
+
+
+def _replay(tmp_path: Path, name: str) -> bytes:
+    report = tmp_path / name / "r.json"
+    report.parent.mkdir()
+    assert plvm_main([str(PROGRAM), *OPTIONS, "--quiet", "--report", str(report)]) == 0
+    return report.with_name(json.loads(report.read_text())["replay"]).read_bytes()
+
+
+def test_replay_file_equals_the_full_scenes(tmp_path: Path, cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("AUTO_ASSEMBLY_MESH_CACHE", "0")
+    truth = _replay(tmp_path, "no-cache")  # sampled on the full scene, as before the cache
+    monkeypatch.delenv("AUTO_ASSEMBLY_MESH_CACHE")
+    assert _replay(tmp_path, "cold") == truth  # layout from the full scene, poses from the light one
+    [layout] = (cache / "auto-assembly" / "replay-layouts").glob("*.json")
+    with monkeypatch.context() as m:
+        def no_layout(*_a: object, **_k: object) -> None:
+            raise AssertionError("layout computed: the cache entry was not used")
+
+        m.setattr(recording, "replay_layout", no_layout)
+        assert _replay(tmp_path, "warm") == truth  # layout from the cache
+    layout.write_text("{not json")
+    assert _replay(tmp_path, "corrupt") == truth  # computed again
+    assert set(json.loads(layout.read_text())) >= {"meshes", "geoms", "bodies", "camera", "body_ids", "moving_ids"}
