@@ -1,23 +1,23 @@
-"""Compiled MuJoCo models of the twin's scene kept between runs, keyed by the content of their inputs.
+"""Compiled MuJoCo models of the twin's scene, and the replay's layout, kept between runs,
+keyed by the content of their inputs (`docs/sim.md`, "Caches between runs").
 
 Compiling the cell's scene (`scene.build_scene`) costs ~0.5 s, most of it MuJoCo decoding the
 UR5e's visual OBJ meshes and building their bounding-volume trees; loading the compiled model
-from MuJoCo's binary format (`mujoco.mj_saveModel`, `MjModel.from_binary_path`) costs ~0.1 s.
-So the compiled model is kept in the user's cache folder
-(`$XDG_CACHE_HOME/auto-assembly/scene-models`, else `~/.cache/...`; mode 0700, owned by the
-user, as the replay's decimated meshes are kept) under a SHA-256 of everything it is built
+from MuJoCo's binary format (`mujoco.mj_saveModel`, `MjModel.from_binary_path`) ~0.1-0.2 s
+(~51 MB for the paper cell; its poses-only twin ~0.1 MB). So the compiled model is kept in the
+user's cache folder (`fcm.cache`, `scene-models`) under a SHA-256 of everything it is built
 from (`scene_key`): the cell and the design as parsed (every field), the bytes of every mesh
-file they name (the bytes, not the paths: a copy of the same files shares the entry), the UR5e and 2F-85 URDFs with the bytes of every file they name, the
-`SceneOptions`, the source of the modules that build the scene, and the versions of MuJoCo,
-trimesh, numpy and pinocchio. Changing any of them is a new key, so an entry is never reused
-for other inputs.
+file they name (the bytes, not the paths: a copy of the same files shares the entry), the UR5e
+and 2F-85 URDFs with the bytes of every file they name, the `SceneOptions`, the source of the
+modules that build the scene, and the versions of MuJoCo, trimesh, numpy and pinocchio.
+Changing any of them is a new key, so an entry is never reused for other inputs.
 
 An entry (`<key>.mjb`) is written atomically (`fcm.files.write_atomic`: a reader sees the
 whole file or none, so concurrent runs do not see each other's half-written files); an entry
 that MuJoCo does not load, or warns about while loading (a truncated or foreign file), is
-removed and the model compiled again. Only the
-`MAX_ENTRIES` most recently used entries are kept (each is ~50 MB for the paper cell).
-`AUTO_ASSEMBLY_MESH_CACHE=0` turns this cache off, with the other caches of `fcm.cache`.
+removed and the model compiled again. Only the `MAX_ENTRIES` most recently used entries are
+kept. `replay_layout` keeps the replay's layout (JSON, `replay-layouts`) the same way.
+`AUTO_ASSEMBLY_MESH_CACHE=0` turns these caches off, with the others of `fcm.cache`.
 """
 
 from __future__ import annotations
