@@ -230,6 +230,10 @@ class CellScene:
     inputs_key: str | None = None
     """`model_cache.scene_key` of the inputs (None without the cache): the same for the full
     and the poses-only scene of the same inputs."""
+    poses_only: bool = False
+    """Built with `poses_only`: `forward()` computes the bodies' poses only (`mj_kinematics`)."""
+    _placed: dict[str, Pose | None] = field(default_factory=dict)
+    """mocap body name -> the pose `set_body` last put it at (None: hidden)."""
 
     def set_fingers(self, robot_id: str, width: float) -> None:
         """Open `robot_id`'s 2F-85 fingers to `width` [m] between the pads (`fingers.py`)."""
@@ -252,9 +256,13 @@ class CellScene:
         return self.data.qpos[self.qpos_adr[robot_id]].tolist()
 
     def set_body(self, name: str, pose: Pose | None) -> None:
-        """Place mocap body `name` (`part/<id>` or `screw/<id>`) at `pose`, or hide it (None)."""
+        """Place mocap body `name` (`part/<id>` or `screw/<id>`) at `pose`, or hide it (None).
+        Putting it where it is (the same `Pose` object) or hiding it again changes nothing."""
         if name not in self.mocap:
             raise KeyError(f"body '{name}' does not exist; available: {', '.join(self.mocap)}")
+        if name in self._placed and self._placed[name] is pose:
+            return  # already there (the same pose object: poses are immutable), or hidden
+        self._placed[name] = pose
         k = self.mocap[name]
         p = HIDDEN if pose is None else pose
         self.data.mocap_pos[k] = p.position
@@ -269,8 +277,12 @@ class CellScene:
         self.set_body(f"screw/{fastener_id}", pose)
 
     def forward(self) -> None:
-        """`mj_forward`: place every body from qpos and the mocap poses."""
-        mujoco.mj_forward(self.model, self.data)
+        """`mj_forward`: place every body from qpos and the mocap poses (a poses-only scene:
+        `mj_kinematics`, the same body poses without the rest of the pipeline)."""
+        if self.poses_only:
+            mujoco.mj_kinematics(self.model, self.data)
+        else:
+            mujoco.mj_forward(self.model, self.data)
 
     def body_pose(self, body: int | str) -> Pose:
         """A body's pose in the cell frame [m] (after `forward()`)."""
@@ -320,7 +332,7 @@ def build_scene(cell: Cell, design: Design | None = None, design_file: Path | No
         if key is not None:
             model_cache.save(key, model)
     scene = _scene(cell, design, spec, model)
-    scene.inputs_key = inputs
+    scene.inputs_key, scene.poses_only = inputs, poses_only
     return scene
 
 
