@@ -110,3 +110,28 @@ def _named(folder: Path, text: bytes, prefixes: tuple[bytes, ...]) -> list[Path]
         if line.startswith(prefixes) and len(line.split()) > 1:
             out.append(folder / line.split()[-1].decode("utf-8", errors="replace"))
     return out
+
+
+def prune(folder: Path, pattern: str, max_bytes: int) -> None:
+    """Remove the least recently used (modified) entries matching `pattern` in `folder` beyond
+    `max_bytes` in all (the most recent one is always kept); errors are ignored."""
+    entries = []
+    for p in folder.glob(pattern):
+        try:
+            st = p.stat()
+        except OSError:
+            continue
+        entries.append((st.st_mtime, st.st_size, p))
+    total = 0
+    for k, (_t, size, p) in enumerate(sorted(entries, key=lambda e: e[0], reverse=True)):
+        total += size
+        if k > 0 and total > max_bytes:
+            p.unlink(missing_ok=True)
+
+
+def touch(path: Path) -> None:
+    """Mark an entry as just used (its modification time), for `prune`."""
+    try:
+        os.utime(path)
+    except OSError:
+        pass

@@ -15,8 +15,8 @@ Changing any of them is a new key, so an entry is never reused for other inputs.
 An entry (`<key>.mjb`) is written atomically (`fcm.files.write_atomic`: a reader sees the
 whole file or none, so concurrent runs do not see each other's half-written files); an entry
 that MuJoCo does not load, or warns about while loading (a truncated or foreign file), is
-removed and the model compiled again. Only the `MAX_ENTRIES` most recently used entries are
-kept. `replay_layout` keeps the replay's layout (JSON, `replay-layouts`) the same way.
+removed and the model compiled again. The most recently used entries are kept, up to
+`MAX_BYTES` in all. `replay_layout` keeps the replay's layout (JSON, `replay-layouts`) the same way.
 `AUTO_ASSEMBLY_MESH_CACHE=0` turns these caches off, with the others of `fcm.cache`.
 """
 
@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import re
 from collections.abc import Callable, Iterable
 from pathlib import Path
@@ -33,7 +32,7 @@ from typing import TYPE_CHECKING, Any
 import mujoco
 import numpy as np
 
-from fcm.cache import cache_folder
+from fcm.cache import cache_folder, prune, touch
 from fcm.cell import Cell
 from fcm.design import Design
 from fcm.files import write_atomic
@@ -43,8 +42,11 @@ if TYPE_CHECKING:
 
 CACHE_VERSION = 1
 """Part of every key: raise it when the cached content's meaning changes."""
-MAX_ENTRIES = 8
-"""Compiled models kept in the cache folder (least recently used removed first)."""
+MAX_BYTES = 256 * 2**20
+"""Compiled models kept in the cache folder, in all (least recently used removed first; the
+paper cell's full scene is ~51 MB, its poses-only one ~0.1 MB)."""
+MAX_LAYOUT_BYTES = 64 * 2**20
+"""Replay layouts kept (~2.3 MB each for the paper cell)."""
 FOLDER = "scene-models"
 """The cache folder's name."""
 
@@ -121,10 +123,7 @@ def load(key: str) -> mujoco.MjModel | None:
     if model is None or warned:
         path.unlink(missing_ok=True)
         return None
-    try:
-        os.utime(path)  # most recently used
-    except OSError:
-        pass
+    touch(path)  # most recently used
     return model
 
 
@@ -137,21 +136,9 @@ def save(key: str, model: mujoco.MjModel) -> None:
     mujoco.mj_saveModel(model, None, buf)
     try:
         write_atomic(folder / f"{key}.mjb", buf.tobytes())
-        _prune(folder)
+        prune(folder, "*.mjb", MAX_BYTES)
     except OSError:
         pass
-
-
-def _prune(folder: Path) -> None:
-    def used(p: Path) -> float:
-        try:
-            return p.stat().st_mtime
-        except OSError:
-            return 0.0
-
-    entries = sorted(folder.glob("*.mjb"), key=used, reverse=True)
-    for p in entries[MAX_ENTRIES:]:
-        p.unlink(missing_ok=True)
 
 
 def scene_key(cell: Cell, design: Design | None, design_file: Path | None, options: object) -> str | None:
@@ -222,6 +209,7 @@ def replay_layout(scene_key: str | None, full: Callable[[], CellScene], mesh_fac
         try:
             lay = json.loads(path.read_text(encoding="utf-8"))
             if isinstance(lay, dict) and all(f in lay for f in LAYOUT_FIELDS):
+                touch(path)
                 return lay
         except (OSError, ValueError):
             pass  # not there, or not readable: computed (and written) again
@@ -229,6 +217,7 @@ def replay_layout(scene_key: str | None, full: Callable[[], CellScene], mesh_fac
     if path is not None:
         try:
             write_atomic(path, json.dumps(lay))
+            prune(path.parent, "*.json", MAX_LAYOUT_BYTES)
         except OSError:
             pass
     return lay
