@@ -4,15 +4,19 @@ same replay file, byte for byte, as the full scene gives with no cache at all.""
 
 from __future__ import annotations
 
+import base64
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
+import trimesh
 from sim_fixtures import CELL, EXAMPLE, TOOLING
 
 import abilities.sim  # noqa: F401
 from abilities.sim import recording
+from abilities.sim.model_cache import replay_layout
 from abilities.sim.scene import build_scene
 from fcm.loaders import load_cell, load_design
 from fcm.pose import Pose
@@ -72,3 +76,26 @@ def test_replay_file_equals_the_full_scenes(tmp_path: Path, cache: Path, monkeyp
     layout.write_text("{not json")
     assert _replay(tmp_path, "corrupt") == truth  # computed again
     assert set(json.loads(layout.read_text())) >= {"meshes", "geoms", "bodies", "camera", "body_ids", "moving_ids"}
+
+
+def test_a_changed_mesh_gets_its_own_layout(tmp_path: Path, cache: Path) -> None:
+    def layout(folder: Path) -> dict[str, object]:
+        cell, design = load_cell(folder / "cell.json"), load_design(folder / "design_v2.json")
+        light = build_scene(cell, design, poses_only=True)
+        return replay_layout(light.inputs_key, lambda: build_scene(cell, design), recording.REPLAY_MESH_FACES)
+
+    def extent(lay: dict[str, object], part: str) -> np.ndarray:
+        [g] = [g for g in lay["geoms"] if g["name"] == f"part/{part}"]  # type: ignore[attr-defined]
+        v = np.frombuffer(base64.b64decode(lay["meshes"][g["mesh"]]["vertices"]), dtype=np.float32)  # type: ignore[index]
+        return np.ptp(v.reshape(-1, 3), axis=0)
+
+    folder = tmp_path / "example"
+    shutil.copytree(EXAMPLE, folder)
+    before = layout(folder)
+    part = load_design(folder / "design_v2.json").parts[0]
+    mesh = trimesh.load((folder / part.mesh).resolve(), force="mesh")
+    mesh.apply_scale(1.25)
+    mesh.export((folder / part.mesh).resolve())
+    after = layout(folder)
+    assert len(list((cache / "auto-assembly" / "replay-layouts").glob("*.json"))) == 2
+    np.testing.assert_allclose(extent(after, part.id), 1.25 * extent(before, part.id), rtol=1e-5)
