@@ -25,12 +25,12 @@ from abilities.sim.context import SimContext, SimSetupError, load_context, plann
 from abilities.sim.errors import PartCollision, ToolCollision
 from abilities.sim.failure import Failure, describe
 from abilities.sim.fingers import max_opening
-from abilities.sim.model_cache import replay_layout
+from abilities.sim.model_cache import LAYOUTS, replay_layout
 from abilities.sim.recording import REPLAY_MESH_FACES, PoseRecorder, Samplers
 from abilities.sim.scene import CellScene, SceneOptions, build_scene
 from abilities.sim.services import MotionCollision, SimError, SimOptions, SimServices
 from abilities.sim.twin import pose_from_list
-from fcm.cache import enabled as cache_enabled
+from fcm.cache import cache_folder
 from fcm.errors import FCMError
 from fcm.files import OutsideOutputFolder, confined
 from fcm.pose import Pose
@@ -231,7 +231,8 @@ class SimBackend:
     def record_replay(self, rate: float) -> None:
         """Record the poses of the moving bodies at `rate` [Hz] of simulated time from now on."""
         if self._recorder is None:
-            if self._scene is None and cache_enabled():  # nothing drawn yet: the poses-only scene (~0.1 MB, not ~50)
+            if self._scene is None and cache_folder(LAYOUTS) is not None:
+                # nothing drawn yet: sampled on the poses-only scene (~0.1 MB, not ~51), the layout cached
                 c = self.ctx
                 self._pose_scene = build_scene(c.cell, c.design, options=self.scene_options, poses_only=True)
                 layout = replay_layout(self._pose_scene.inputs_key, self._raw_scene, REPLAY_MESH_FACES)
