@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import io
 import os
+import re
 import zipfile
 from pathlib import Path
 
@@ -104,10 +105,10 @@ def mesh_file_key(path: Path, kind: str) -> str | None:
 
 def _named(folder: Path, text: bytes, prefixes: tuple[bytes, ...]) -> list[Path]:
     """Files named on the lines of `text` starting with one of `prefixes` (the last word)."""
+    words = b"|".join(re.escape(p) + (rb"\S*" if p.endswith(b"_") else b"") for p in prefixes)
     out = []
-    for line in text.splitlines():
-        line = line.strip()
-        if line.startswith(prefixes) and len(line.split()) > 1:
+    for line in re.findall(rb"^[ \t]*(?:" + words + rb")[ \t]+(.*)$", text, re.M):
+        if line.split():
             out.append(folder / line.split()[-1].decode("utf-8", errors="replace"))
     return out
 
