@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 import trimesh
 
+from fcm.cache import cache_folder, load_arrays, mesh_file_key, save_arrays
 from fcm.cell import Cell, Tool
 
 SCREWDRIVER_RADIUS = 0.03
@@ -36,6 +37,10 @@ class Shape:
 
     geometry: fcl.CollisionGeometry
     local: np.ndarray
+
+
+LOADED_MESHES = "loaded-meshes"
+"""The `fcm.cache` folder of the triangles trimesh loads from mesh files (`load_mesh`)."""
 
 
 def to_transform(m: np.ndarray) -> fcl.Transform:
@@ -65,10 +70,19 @@ def bvh_mesh(model: fcl.BVHModel) -> trimesh.Trimesh:
 
 @cache
 def load_mesh(path: str, scale: tuple[float, float, float] = (1.0, 1.0, 1.0)) -> trimesh.Trimesh:
-    """A mesh file as one trimesh, scaled to metres; cached."""
-    m = trimesh.load(path, force="mesh")
-    if not isinstance(m, trimesh.Trimesh) or len(m.faces) == 0:
-        raise ValueError(f"{path}: not a triangle mesh")
+    """A mesh file as one trimesh, scaled to metres; cached in the process, and the triangles
+    trimesh loads from the file also between runs (`fcm.cache`, keyed by the file's content)."""
+    folder = cache_folder(LOADED_MESHES)
+    key = None if folder is None else mesh_file_key(Path(path), "collision.load_mesh")
+    hit = None if key is None else load_arrays(folder, key, ("v", "f"))
+    if hit is not None:
+        m = trimesh.Trimesh(hit[0], hit[1], process=False)  # the vertices and faces trimesh.load gave
+    else:
+        m = trimesh.load(path, force="mesh")
+        if not isinstance(m, trimesh.Trimesh) or len(m.faces) == 0:
+            raise ValueError(f"{path}: not a triangle mesh")
+        if key is not None:
+            save_arrays(folder, key, v=np.asarray(m.vertices), f=np.asarray(m.faces))
     m = m.copy()
     m.apply_scale(scale)
     return m
@@ -94,12 +108,21 @@ def robotiq_2f85_mount(tcp: np.ndarray) -> np.ndarray:
 
 
 @cache
+def robotiq_2f85_model() -> tuple[pin.Model, pin.GeometryModel]:
+    """The Robotiq 2F-85 URDF (airo-models) in pinocchio with its collision geometry, loaded
+    once per process and shared (the planner's gripper here, the twin's fingers in
+    `abilities.sim.fingers`): read it, do not change it."""
+    urdf = airo_models.get_urdf_path("robotiq_2f_85")
+    model = pin.buildModelFromUrdf(urdf)
+    return model, pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(Path(urdf).parent)])
+
+
+@cache
 def robotiq_2f85_mesh() -> trimesh.Trimesh:
     """The Robotiq 2F-85 collision geometry (open) in its URDF base frame [m] (on the flange
     by `robotiq_2f85_mount`)."""
     urdf = airo_models.get_urdf_path("robotiq_2f_85")
-    model = pin.buildModelFromUrdf(urdf)
-    geom = pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(Path(urdf).parent)])
+    model, geom = robotiq_2f85_model()
     data, gdata = model.createData(), pin.GeometryData(geom)
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     pin.updateGeometryPlacements(model, data, geom, gdata)

@@ -39,7 +39,8 @@ import trimesh
 from abilities.motion_planner.collision import SCREWDRIVER_CLEARANCE, SCREWDRIVER_RADIUS
 from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.world import WorldOptions
-from abilities.sim import fingers
+from abilities.sim import fingers, model_cache
+from fcm.cache import enabled as cache_enabled
 from fcm.cell import Cell, Tool
 from fcm.design import Design
 from fcm.mesh import load_mesh, part_mesh
@@ -214,7 +215,7 @@ class CellScene:
 
     cell: Cell
     design: Design | None
-    spec: mujoco.MjSpec
+    spec: mujoco.MjSpec | None
     model: mujoco.MjModel
     data: mujoco.MjData
     qpos_adr: dict[str, np.ndarray]
@@ -226,6 +227,13 @@ class CellScene:
     """robot id -> (its 2F-85's TCP in the flange frame, finger link -> body id)."""
     _finger_width: dict[str, float] = field(default_factory=dict)
     """robot id -> the width [m] its fingers were last opened to (`set_fingers`)."""
+    inputs_key: str | None = None
+    """`model_cache.scene_key` of the inputs (None without the cache): the same for the full
+    and the poses-only scene of the same inputs."""
+    poses_only: bool = False
+    """Built with `poses_only`: `forward()` computes the bodies' poses only (`mj_kinematics`)."""
+    _placed: dict[str, Pose | None] = field(default_factory=dict)
+    """mocap body name -> the pose `set_body` last put it at (None: hidden)."""
 
     def set_fingers(self, robot_id: str, width: float) -> None:
         """Open `robot_id`'s 2F-85 fingers to `width` [m] between the pads (`fingers.py`)."""
@@ -248,9 +256,13 @@ class CellScene:
         return self.data.qpos[self.qpos_adr[robot_id]].tolist()
 
     def set_body(self, name: str, pose: Pose | None) -> None:
-        """Place mocap body `name` (`part/<id>` or `screw/<id>`) at `pose`, or hide it (None)."""
+        """Place mocap body `name` (`part/<id>` or `screw/<id>`) at `pose`, or hide it (None).
+        Putting it where it is (the same `Pose` object) or hiding it again changes nothing."""
         if name not in self.mocap:
             raise KeyError(f"body '{name}' does not exist; available: {', '.join(self.mocap)}")
+        if name in self._placed and self._placed[name] is pose:
+            return  # already there (the same pose object: poses are immutable), or hidden
+        self._placed[name] = pose
         k = self.mocap[name]
         p = HIDDEN if pose is None else pose
         self.data.mocap_pos[k] = p.position
@@ -265,8 +277,12 @@ class CellScene:
         self.set_body(f"screw/{fastener_id}", pose)
 
     def forward(self) -> None:
-        """`mj_forward`: place every body from qpos and the mocap poses."""
-        mujoco.mj_forward(self.model, self.data)
+        """`mj_forward`: place every body from qpos and the mocap poses (a poses-only scene:
+        `mj_kinematics`, the same body poses without the rest of the pipeline)."""
+        if self.poses_only:
+            mujoco.mj_kinematics(self.model, self.data)
+        else:
+            mujoco.mj_forward(self.model, self.data)
 
     def body_pose(self, body: int | str) -> Pose:
         """A body's pose in the cell frame [m] (after `forward()`)."""
@@ -283,11 +299,44 @@ class CellScene:
         return self.flange_pose(robot_id) * tcp
 
 
+def mocap_names(cell: Cell, design: Design | None) -> list[str]:
+    """The mocap bodies of the scene, in model order: `part/<id>`, `screw/<id>`, `bit/<tool>`."""
+    names = [] if design is None else [f"part/{p.id}" for p in design.parts] + [f"screw/{f.id}" for f in design.fasteners]
+    return names + [f"bit/{r.tool}" for r in cell.robots if r.tool and cell.tool(r.tool).kind == "screwdriver"]
+
+
 def build_scene(cell: Cell, design: Design | None = None, design_file: Path | None = None,
-                options: SceneOptions | None = None) -> CellScene:
+                options: SceneOptions | None = None, poses_only: bool = False) -> CellScene:
     """Compile the twin of `cell` with the parts and fasteners of `design` (meshes resolved
-    against `design_file`, default `design.source`). Every robot starts at its `home`."""
+    against `design_file`, default `design.source`). Every robot starts at its `home`.
+
+    `poses_only`: the same bodies, joints and mocaps (so the same body poses for the same
+    joints, bit for bit) without any mesh geom: ~0.1 MB instead of ~50 MB for the paper cell,
+    for sampling poses (the replay recording), not for pictures.
+
+    The compiled model is kept between runs (`model_cache`, keyed by the content of every
+    input); `spec` is None when the model came from there."""
     opts = options or SceneOptions()
+    inputs = model_cache.scene_key(cell, design, design_file, opts) if cache_enabled() else None
+    key = model_cache.derived_key(inputs, "poses only") if inputs is not None and poses_only else inputs
+    model = None if key is None else model_cache.load(key)
+    spec = None
+    if model is None:
+        spec = _scene_spec(cell, design, design_file, opts)
+        if poses_only:
+            for g in [g for g in spec.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH]:
+                spec.delete(g)
+            for m in list(spec.meshes):
+                spec.delete(m)
+        model = spec.compile()
+        if key is not None:
+            model_cache.save(key, model)
+    scene = _scene(cell, design, spec, model)
+    scene.inputs_key, scene.poses_only = inputs, poses_only
+    return scene
+
+
+def _scene_spec(cell: Cell, design: Design | None, design_file: Path | None, opts: SceneOptions) -> mujoco.MjSpec:
     spec = mujoco.MjSpec()
     spec.modelname = cell.name
     spec.visual.global_.offwidth, spec.visual.global_.offheight = opts.offscreen
@@ -336,7 +385,6 @@ def build_scene(cell: Cell, design: Design | None = None, design_file: Path | No
         base_link = r.base * RZ_PI
         frame = wb.add_frame(pos=list(base_link.position), quat=list(base_link.quaternion))
         frame.attach_body(_arm_spec(cell, r.id, opts).body("base_link"), f"{r.id}/", "")
-    names: list[str] = []
     if design is not None:
         dfile = design_file or design.source
         if dfile is None:
@@ -345,14 +393,17 @@ def build_scene(cell: Cell, design: Design | None = None, design_file: Path | No
             mesh = _add_trimesh(spec, f"part_{p.id}", part_mesh(design, Path(dfile), p))
             b = wb.add_body(name=f"part/{p.id}", mocap=True, pos=list(HIDDEN.position))
             b.add_geom(name=f"part/{p.id}", type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh, rgba=list(opts.part_rgba))
-            names.append(b.name)
         for fa in design.fasteners:
-            names.append(_add_screw(spec, f"screw/{fa.id}", fa.model, opts))
+            _add_screw(spec, f"screw/{fa.id}", fa.model, opts)
     bit_model = design.fasteners[0].model if design is not None and design.fasteners else "M5x10"
     for r in cell.robots:
         if r.tool and cell.tool(r.tool).kind == "screwdriver":
-            names.append(_add_screw(spec, f"bit/{r.tool}", bit_model, opts))
-    model = spec.compile()
+            _add_screw(spec, f"bit/{r.tool}", bit_model, opts)
+    return spec  # its mocap bodies are `mocap_names(cell, design)`, in that order
+
+
+def _scene(cell: Cell, design: Design | None, spec: mujoco.MjSpec | None, model: mujoco.MjModel) -> CellScene:
+    names = mocap_names(cell, design)
     data = mujoco.MjData(model)
     qpos_adr = {r.id: np.array([model.jnt_qposadr[model.joint(f"{r.id}/{j}").id] for j in JOINT_NAMES])
                 for r in cell.robots}
