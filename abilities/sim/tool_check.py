@@ -20,11 +20,14 @@ on the relative motion), and the jigs' stand-in boxes (`SimOptions.jig_box` unde
 pose, the planner's). The tool is not shrunk. The part the robot holds is not an obstacle
 (it moves with the fingers; their contact was checked at the grasp, `fingers.py`). The held
 part's mates get no allowance: on its final approach the closed fingers and the body may
-touch them only within the tolerance, as any other part. Allowed, on the finger links only:
-the **grasp part** while the gripper holds nothing: a free part whose bounding box (grown by
-`grasp_tolerance`) holds the TCP at the trajectory's start (leaving after a release) or end
-(coming to a grasp), on segments at that end's orientation (`at_angle`) that run along the
-TCP z (`direction_angle`), i.e. the straight approach and retreat.
+touch them only within the tolerance, as any other part. Allowed, on the finger links only,
+while the gripper holds nothing: the **grasp part** (`grasp_part.py`), one part per end of
+the motion: at its start the part this gripper released last, if the motion starts where it
+released it (the retreat after a release); at its end the part whose known grasp (BOP,
+tooling) the end TCP is at (the approach to a grasp); only on segments at that end's
+orientation (`at_angle`) that run along the TCP z there (`direction_angle`) on the TCP's line
+through that end (both flange positions within `2 * deviation` of it), i.e. the straight
+approach and retreat. Every other part, and the grasp part off that line, is an obstacle.
 
 Anything else is a `ToolHit` naming the link (a finger link, or `body`), the
 other object (a part id or `jig <id>`), the depth [m] and the time into the trajectory.
@@ -47,6 +50,7 @@ import trimesh
 from abilities.motion_planner.collision import bvh_mesh, tool_shapes
 from abilities.sim.carried import carried_poses, near_box, relative, step_bound
 from abilities.sim.fingers import base_mesh, finger_meshes, max_opening, mount
+from abilities.sim.grasp_part import grasped_at, released_at
 from abilities.sim.part_check import (
     PartCheckOptions,
     _meets,
@@ -84,7 +88,7 @@ class _Obstacle:
     solid: _Solid
     mesh: trimesh.Trimesh  # unshrunk, in the obstacle's frame, for the depth
     pose: np.ndarray  # 4x4 in the frame the motion is given in (identity for a moving part)
-    fingers_may_touch: bool = False  # a grasp part, on the straight approach or retreat
+    grasp_ends: tuple[int, ...] = ()  # the motion's ends (0 start, 1 end) it is the grasp part of
 
 
 class _Link:
@@ -160,12 +164,12 @@ def tool_hit(services: SimServices, robot: str, times: np.ndarray, positions: np
     geo = services.part_geometry()
     radius = max(s.radius for _, s in links)
 
-    grasp = _grasp_parts(services, tool, flanges, t) if not held else set()
+    grasp = {} if held else _grasp_parts(services, robot, tool, flanges, t)
     obstacles: dict[str, _Obstacle] = {}
     for pid, p in twin.parts.items():
         if p.robot is None:
             obstacles[pid] = _Obstacle(geo.solid(pid), geo._local[pid], twin.part_pose(pid, t).matrix(),
-                                       pid in grasp)
+                                       tuple(e for e, g in grasp.items() if g == pid))
     jb = services.options.jig_box
     jig = _jig_solid(tuple(jb))
     for j in cell.jigs:
@@ -194,40 +198,40 @@ def _jig_solid(size: tuple[float, float, float]) -> _Solid:
     return _Solid(trimesh.creation.box(extents=size))
 
 
-def _grasp_parts(services: SimServices, tool: Tool, flanges: np.ndarray, t: float) -> set[str]:
-    """Free parts whose bounding box, grown by `grasp_tolerance`, holds the TCP at the start
-    or the end of the motion (as `SimServices.grasp_contacts` allows them to the planner)."""
-    tcp = tool.tcp.matrix()
-    ends = np.stack([flanges[0] @ tcp[:, 3], flanges[-1] @ tcp[:, 3]])  # homogeneous TCP points, cell frame
-    out = set()
-    for pid, p in services.twin.parts.items():
-        if p.robot is not None:
-            continue
-        lo, hi = services.part_mesh(pid).bounds
-        local = (ends @ np.linalg.inv(services.twin.part_pose(pid, t).matrix()).T)[:, :3]
-        gap = np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi)), axis=1)
-        if float(np.min(gap)) <= services.options.grasp_tolerance:
-            out.add(pid)
+def _grasp_parts(services: SimServices, robot: str, tool: Tool, flanges: np.ndarray, t: float) -> dict[int, str]:
+    """The grasp part at each end of the motion (0: start, 1: end; `grasp_part.py`): the part
+    released last from the start flange, the part grasped at the end TCP."""
+    out: dict[int, str] = {}
+    start = released_at(services, robot, tool, flanges[0])
+    if start is not None:
+        out[0] = start
+    end = grasped_at(services, tool, flanges[-1] @ tool.tcp.matrix(), t)
+    if end is not None:
+        out[1] = end
     return out
 
 
-def _ends(tool: Tool, flanges: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The motion's start and end flange rotations with the TCP z there (cell frame)."""
+def _ends(tool: Tool, flanges: np.ndarray) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+    """The motion's start and end flange rotations and positions with the TCP z there (cell frame)."""
     z = tool.tcp.matrix()[:3, 2]
-    return [(flanges[i][:3, :3], flanges[i][:3, :3] @ z) for i in (0, -1)]
+    return [(flanges[i][:3, :3], flanges[i][:3, :3] @ z, flanges[i][:3, 3]) for i in (0, -1)]
 
 
-def _straight_end(m0: np.ndarray, m1: np.ndarray, ends: Sequence[tuple[np.ndarray, np.ndarray]],
-                  o: PartCheckOptions) -> bool:
-    """Whether the segment m0 -> m1 (flange poses) keeps the orientation of the motion's start
-    or end and runs along the TCP z there (either sense): the straight approach or retreat."""
+def _straight_ends(m0: np.ndarray, m1: np.ndarray, ends: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]],
+                   o: PartCheckOptions) -> set[int]:
+    """The ends (0 start, 1 end) whose straight line the segment m0 -> m1 (flange poses) runs
+    on: it keeps that end's orientation, runs along the TCP z there (either sense) and both
+    its flange positions lie within `2 * deviation` of the line through that end along it."""
     d = m1[:3, 3] - m0[:3, 3]
     ln = float(np.linalg.norm(d))
-    for rot, z in ends:
+    out = set()
+    for k, (rot, z, at) in enumerate(ends):
         turned = float(max(rotation_angle(rot.T @ m0[:3, :3]), rotation_angle(rot.T @ m1[:3, :3])))
-        if turned <= o.at_angle and (ln == 0 or abs(float(np.dot(d / ln, z))) >= np.cos(o.direction_angle)):
-            return True
-    return False
+        along = ln == 0 or abs(float(np.dot(d / ln, z))) >= np.cos(o.direction_angle)
+        off = [p - at - np.dot(p - at, z) * z for p in (m0[:3, 3], m1[:3, 3])]
+        if turned <= o.at_angle and along and max(float(np.linalg.norm(v)) for v in off) <= 2 * o.deviation:
+            out.add(k)
+    return out
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -244,7 +248,8 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, times: np.ndarray,
-           obstacles: Mapping[str, _Obstacle], ends: Sequence[tuple[np.ndarray, np.ndarray]], options: PartCheckOptions) -> ToolHit | None:
+           obstacles: Mapping[str, _Obstacle], ends: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]],
+           options: PartCheckOptions) -> ToolHit | None:
     """The first hit of the tool (`links`, flange frame) moved through `poses` (N x 4 x 4, in
     the obstacles' frame) on `obstacles` (poses in that frame; identity for a moving one)."""
     if not obstacles:
@@ -263,7 +268,7 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, tim
             length = float(np.linalg.norm(step))
             w = step / length if length > 0 else np.array([0.0, 0.0, 1.0])
             inv0 = np.linalg.inv(m0)
-            approach = bool(ends) and _straight_end(m0, m1, ends, options)
+            straight = _straight_ends(m0, m1, ends, options) if ends else set()
             hits = []
             for name, link in links:
                 lo0, hi0 = world_box(link.corners, m0)
@@ -273,7 +278,7 @@ def _sweep(tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray, tim
                     blo, bhi = boxes[k]
                     if np.any(lo > bhi) or np.any(blo > hi):
                         continue
-                    if name != BODY and o.fingers_may_touch and approach:
+                    if name != BODY and straight.intersection(o.grasp_ends):
                         continue
                     if _meets(link.solid, o.solid, inv0 @ o.pose, w, length):
                         hits.append(_locate(tool, name, link, k, o, poses, times, a, b))

@@ -15,6 +15,7 @@ from abilities.sim.context import SimContext, UnknownName
 from abilities.sim.errors import FingerCollision, SimError, Unsupported
 from abilities.sim.fingers import finger_hits, finger_meshes, finger_objects, max_opening
 from abilities.sim.grasp_check import closing_width, stroke
+from abilities.sim.grasp_part import Release
 from abilities.sim.scene import screw_size
 from abilities.sim.settle import release_check
 from abilities.sim.twin import PartInstance, TwinState
@@ -76,6 +77,7 @@ class ToolServices:
             if self.options.check_fingers and _is_2f85(tool):
                 self._check_fingers(tool, robot, p.id, width, t)
         self.twin.attach(p.id, robot, tool.id, t)
+        self.twin.released.pop(robot, None)
         return None, self._nominal("gripper_close")
 
     def _check_fingers(self, tool: Tool, robot: str, part: str, width: float, t: float) -> None:
@@ -96,12 +98,13 @@ class ToolServices:
             raise FingerCollision(tool.id, part, max(hits, key=lambda h: h.depth))
 
     def do_gripper_open(self, a: Mapping[str, Any], t: float) -> Result:
-        tool, _ = self._tool(a["gripper"], "gripper", "gripper_open")
+        tool, robot = self._tool(a["gripper"], "gripper", "gripper_open")
         p = self._present(a["part"])
         if p.tool != tool.id:
             raise SimError("gripper_open", f"gripper '{tool.id}' does not hold part '{p.id}' "
                            f"(it holds: {', '.join(self.twin.held_by(tool.id)) or 'nothing'})")
         self.twin.detach(p.id, t)
+        self.twin.released[robot] = Release(tool.id, p.id, self.twin.flange(robot, t).matrix())
         self.twin.finger_width.pop(tool.id, None)
         p.jig = None
         if self.options.check_support:

@@ -77,6 +77,9 @@ class TwinState:
         """fastener id -> pose of its driven screw (the hole pose)."""
         self.finger_width: dict[str, float] = {}
         """gripper tool id -> width [m] its fingers closed to at the last grasp."""
+        self.released: dict[str, Any] = {}
+        """robot id -> `grasp_part.Release`: the part its gripper let go of last and the flange
+        pose then (the tool check's grasp part on the retreat; not saved by `save`)."""
         self.moving_time: dict[str, float] = {r.id: 0.0 for r in cell.robots}
         """robot id -> time it has spent moving so far [s] (for the measured KPIs)."""
 
@@ -225,6 +228,7 @@ class TwinState:
         self.motion = {}
         self.parts, self.screws, self.screw_on_bit = parts, screws, bits
         self.finger_width = widths
+        self.released = {}
 
 
 def _width(v: Any) -> float:
