@@ -12,9 +12,10 @@ release, and no other part. Which part, from the twin's own state [m, rad, cell 
   the end TCP is at (position within `grasp_tolerance`, TCP z within `GRASP_ANGLE`; the
   nearest): the grasps of the BOP's pick and transfer operations by this gripper (`grasp`,
   relative to the part) and the tooling database's grasps of the gripper's model for the
-  part's model, each carried by the part's pose now. If no known grasp is there (no BOP, no
-  tooling grasp), the free part whose bounding box is nearest the end TCP, within
-  `grasp_tolerance` (ties: the box centre nearest) - one part, never all parts near it.
+  part's model, each carried by the part's pose now. If none is there: among the free parts
+  with no known grasp (no BOP, no tooling entry for them), the one whose bounding box is
+  nearest the end TCP, within `grasp_tolerance` (ties: the box centre nearest) - one part,
+  never all parts near it; a part with known grasps is grasped only at them.
 """
 
 from __future__ import annotations
@@ -99,7 +100,7 @@ def grasped_at(services: SimServices, tool: Tool, tcp: np.ndarray, t: float) -> 
     if best is not None:
         return best[1]
     near: list[tuple[float, float, str]] = []
-    for pid in free:
+    for pid in (q for q in free if q not in grasps):  # a part with known grasps is grasped at them only
         lo, hi = services.part_mesh(pid).bounds
         local = np.linalg.inv(twin.part_pose(pid, t).matrix()) @ tcp[:, 3]
         gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local[:3], local[:3] - hi))))

@@ -299,5 +299,7 @@ def _locate(tool: str, name: str, link: _Link, other: str, o: _Obstacle, poses: 
             break
     idx = sorted({first, *np.linspace(a, b, min(24, b - a + 1)).round().astype(int).tolist()})
     placed = o.mesh.copy().apply_transform(o.pose)
-    depth = max(overlap_depth(link.mesh.copy().apply_transform(poses[i]), placed, fallback) for i in idx)
+    # samples of the segment where the meshes share no solid give 0, not FCL's depth (which is
+    # only the answer where no sample's intersection can be computed, e.g. a non-manifold mesh)
+    depth = max(overlap_depth(link.mesh.copy().apply_transform(poses[i]), placed, 0.0) for i in idx) or fallback
     return ToolHit(tool, name, other, depth, float(times[first]), float(times[max(a, first - 1)]))
