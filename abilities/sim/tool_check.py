@@ -164,7 +164,7 @@ def tool_hit(services: SimServices, robot: str, times: np.ndarray, positions: np
     geo = services.part_geometry()
     radius = max(s.radius for _, s in links)
 
-    grasp = {} if held else _grasp_parts(services, robot, tool, flanges, t)
+    grasp = {} if held or tool.kind != "gripper" else _grasp_parts(services, robot, tool, flanges, t)
     obstacles: dict[str, _Obstacle] = {}
     for pid, p in twin.parts.items():
         if p.robot is None:
