@@ -20,6 +20,7 @@ release, and no other part. Which part, from the twin's own state [m, rad, cell 
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -49,16 +50,17 @@ class Release:
     flange: np.ndarray
 
 
-_GRASPS: dict[tuple[int, str], dict[str, tuple[np.ndarray, ...]]] = {}
+_GRASPS: weakref.WeakKeyDictionary[SimServices, dict[str, dict[str, tuple[np.ndarray, ...]]]] = weakref.WeakKeyDictionary()
+"""Per services object (one run), per tool id: the known grasps (built on first use)."""
 
 
 def known_grasps(services: SimServices, tool: Tool) -> dict[str, tuple[np.ndarray, ...]]:
     """Part id -> the grasps (4x4, TCP relative to the part) known for `tool`: the BOP's pick
     and transfer operations by it, and the tooling database's for its model (built once)."""
-    key = (id(services.ctx), tool.id)
-    if key in _GRASPS:
-        return _GRASPS[key]
-    ctx, out = services.ctx, {}
+    cache = _GRASPS.setdefault(services, {})
+    if tool.id in cache:
+        return cache[tool.id]
+    ctx = services.ctx
     found: dict[str, list[np.ndarray]] = {}
     if ctx.bop is not None:
         for op in ctx.bop.operations:
@@ -77,9 +79,8 @@ def known_grasps(services: SimServices, tool: Tool) -> dict[str, tuple[np.ndarra
             for p in ctx.design.parts:
                 for pose in g.grasps.get(p.model_name, ()):
                     found.setdefault(p.id, []).append(pose.matrix())
-    out = {k: tuple(v) for k, v in found.items()}
-    _GRASPS[key] = out
-    return out
+    cache[tool.id] = {k: tuple(v) for k, v in found.items()}
+    return cache[tool.id]
 
 
 def grasped_at(services: SimServices, tool: Tool, tcp: np.ndarray, t: float) -> str | None:

@@ -184,3 +184,20 @@ def test_without_a_known_grasp_the_nearest_part_only() -> None:
     assert grasped_at(services, tool, near_b, backend.now()) == "B"
     far = (a * Pose.translation(0, -0.045, 0) * GRASP).matrix()  # 25 mm off A, farther from B
     assert grasped_at(services, tool, far, backend.now()) is None
+
+
+def test_the_bops_grasps_name_the_part_and_only_at_them() -> None:
+    """BOP only (the compiler's golden paper BOP, no tooling): C's pick grasp is 40 mm along
+    its x from its centre. The end TCP at it names C; at C's centre (inside C's box, 40 mm
+    from its only known grasp) no part: a part with known grasps is grasped at them only."""
+    golden = CELL.parents[2] / "tests" / "compiler" / "golden" / "paper_abdc.bop.json"
+    backend = from_files(CELL, DESIGN, bop=golden)
+    call = Caller(backend)
+    call("spawn_part", part="C", jig="jig_c")
+    services = backend.services
+    tool = services.ctx.cell.tool("gripper")
+    c = backend.part_poses()["C"]
+    at_grasp = (c * Pose.translation(0.04, 0, 0) * GRASP).matrix()
+    assert grasped_at(services, tool, at_grasp, backend.now()) == "C"
+    assert grasped_at(services, tool, (c * GRASP).matrix(), backend.now()) is None
+    assert _box_gap(backend, "C", (c * GRASP).position) == 0.0
