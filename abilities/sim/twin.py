@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from pydantic import ValidationError
@@ -22,6 +22,9 @@ from abilities.sim.context import UnknownName
 from fcm.cell import Cell
 from fcm.pose import Pose
 from vm.backend import StateMismatch
+
+if TYPE_CHECKING:
+    from abilities.sim.grasp_part import Release
 
 
 @dataclass
@@ -77,7 +80,7 @@ class TwinState:
         """fastener id -> pose of its driven screw (the hole pose)."""
         self.finger_width: dict[str, float] = {}
         """gripper tool id -> width [m] its fingers closed to at the last grasp."""
-        self.released: dict[str, Any] = {}
+        self.released: dict[str, Release] = {}
         """robot id -> `grasp_part.Release`: the part its gripper let go of last and the flange
         pose then (the tool check's grasp part on the retreat; not saved by `save`)."""
         self.moving_time: dict[str, float] = {r.id: 0.0 for r in cell.robots}
