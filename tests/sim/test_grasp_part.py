@@ -9,8 +9,10 @@ intersected with the profiles' meshes from the design by manifold3d.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import manifold3d as mf
 import numpy as np
@@ -201,3 +203,24 @@ def test_the_bops_grasps_name_the_part_and_only_at_them() -> None:
     assert grasped_at(services, tool, at_grasp, backend.now()) == "C"
     assert grasped_at(services, tool, (c * GRASP).matrix(), backend.now()) is None
     assert _box_gap(backend, "C", (c * GRASP).position) == 0.0
+
+
+def test_an_approach_to_a_known_grasp_may_enter_its_part(tmp_path: Path) -> None:
+    """The approach of the test above, with that off-centre TCP made one of A's known grasps
+    (a tooling file with it added): the open fingers come down into A all the same (ground
+    truth), and pass, A being the part about to be grasped there."""
+    tooling = json.loads((CELL.parent / "tooling.json").read_text())
+    grasps = tooling["grippers"][0]["grasps"]["profile_40x40_l200"]
+    grasps.append({"position": [0.0, 0.030, 0.005], "quaternion": [0.0, 1.0, 0.0, 0.0]})
+    (tmp_path / "tooling.json").write_text(json.dumps(tooling))
+    backend = from_files(CELL, DESIGN, tooling=tmp_path / "tooling.json")
+    backend.services.options = replace(backend.services.options, check_motion=False)
+    call = Caller(backend)
+    call("spawn_part", part="A", jig="jig_a")
+    off = backend.part_poses()["A"] * Pose.translation(0, 0.030, 0) * GRASP
+    traj = call("plan_trajectory", state=call("get_cell_state"), robot="ur_right", target=UP * off)
+    call("execute_trajectory", robot="ur_right", trajectory=traj)
+    down = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=off)
+    a = _placed(backend, "A")
+    assert max(_thickness(m, a) for m in _open_fingers(backend, down[-1]).values()) > DEEP
+    call("execute_trajectory", robot="ur_right", trajectory=down)
