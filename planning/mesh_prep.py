@@ -24,6 +24,7 @@ import trimesh
 
 from fcm.mesh import nesting_depths
 from planning.errors import PlanningInputError
+from planning.mitre import SHARP_COS, sharp_moves
 
 
 class MeshUnusable(PlanningInputError):
@@ -248,7 +249,12 @@ def shrink(mesh: trimesh.Trimesh, offset: float, own_normals: bool = False) -> t
         length = np.sqrt(e[:, 0] * e[:, 0] + e[:, 1] * e[:, 1] + e[:, 2] * e[:, 2])  # np.linalg.norm's sum, in its order
         np.minimum.at(shortest, faces[:, k], length)
         np.minimum.at(shortest, faces[:, (k + 1) % 3], length)
-    step = np.minimum(offset / np.clip(cos, 0.25, 1.0), 0.45 * shortest)
+    step = np.minimum(offset / np.clip(cos, SHARP_COS, 1.0), 0.45 * shortest)
+    sharp, dirs, lengths = sharp_moves(vn, fn, faces, offset)
+    if len(sharp):  # the mitre point of the planes moved in, where the normal would move one out
+        vn = np.array(vn, dtype=float)
+        vn[sharp] = -dirs  # a vertex moves against its vn
+        step[sharp] = np.minimum(np.minimum(lengths, 4 * offset), 0.45 * shortest[sharp])
     todo = np.arange(len(faces))  # the faces whose vertices moved since they were last tested
     for _ in range(8):
         if len(todo) == len(faces):

@@ -105,9 +105,6 @@ def test_json_and_explain_report_the_cone_directions(cases: dict[str, Path], cap
     assert "free: (0.866, 0.5, 0), (-0.866, -0.5, 0)" in err and "inserted along +x: blocked by base" in err
 
 
-@pytest.mark.xfail(strict=True, reason="planning.mesh_prep.shrink moves a face plane outward at vertices whose "
-                                       "normal makes more than 90 deg with an adjacent face (the groove's exit "
-                                       "through an axis-aligned side face): the exact test blocks the free slide")
 def test_dovetail_through_a_square_block(tmp_path: Path) -> None:
     base, moving, known = cone_shapes.dovetail_30(square_block=True)
     from feas_corpus.make_corpus import _cone_case
