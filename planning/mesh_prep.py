@@ -221,14 +221,21 @@ def face_normals(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
 
 
 def shrink(mesh: trimesh.Trimesh, offset: float, own_normals: bool = False) -> trimesh.Trimesh:
-    """`mesh` offset inward by `offset` [m] along its vertex normals, never outward.
+    """`mesh` offset inward by `offset` [m], no face plane moving outward at any vertex.
 
-    Each vertex moves far enough that every face plane around it moves in by `offset` (at a
-    cube's corner sqrt(3) times it; at most 4 times), but less than half its shortest edge,
-    and any vertex of a face that the move would turn over moves half as far again (up to
-    eight times), so the surface never folds out through itself on fine meshes. A face plane
-    therefore moves in by `offset` or less, and always by more than nothing: faces that touch
-    come apart, faces that overlap by more than about twice `offset` still meet.
+    Each vertex moves along its vertex normal far enough that every face plane around it
+    moves in by `offset` (at a cube's corner sqrt(3) times it). Where the normal is 75.5 deg
+    or more from an adjacent face (`planning.mitre.SHARP_COS`: a dovetail's flank leaving a
+    block through an oblique side face, a thread's root), it moves instead to the mitre point,
+    the least move that takes every adjacent plane in by `offset` (`planning.mitre`). Either
+    move is at most 4 times `offset` and less than half the vertex's shortest edge, and any
+    vertex of a face that the move would turn over moves half as far again (up to eight
+    times), so the surface never folds out through itself on fine meshes. Every move is
+    shortened along its own line only, so at every vertex every adjacent face plane moves in
+    (n_f . (v' - v) < 0), by the full `offset` unless one of those limits applies; faces that
+    touch come apart, faces that overlap by more than about twice `offset` still meet. A
+    vertex where no direction moves every adjacent plane inward (a strongly twisted saddle)
+    stays where it is.
     `own_normals`: use the normals computed from the faces (`face_normals`) even where the
     mesh holds others loaded from its file.
     """
@@ -250,7 +257,7 @@ def shrink(mesh: trimesh.Trimesh, offset: float, own_normals: bool = False) -> t
         np.minimum.at(shortest, faces[:, k], length)
         np.minimum.at(shortest, faces[:, (k + 1) % 3], length)
     step = np.minimum(offset / np.clip(cos, SHARP_COS, 1.0), 0.45 * shortest)
-    sharp, dirs, lengths = sharp_moves(vn, fn, faces, offset)
+    sharp, dirs, lengths = sharp_moves(vn, fn, faces, offset, cos)
     if len(sharp):  # the mitre point of the planes moved in, where the normal would move one out
         vn = np.array(vn, dtype=float)
         vn[sharp] = -dirs  # a vertex moves against its vn

@@ -49,36 +49,41 @@ def mitre(normals: np.ndarray, offset: float) -> np.ndarray:
     return d * offset
 
 
-def sharp_moves(vn: np.ndarray, fn: np.ndarray, faces: np.ndarray, offset: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def sharp_moves(vn: np.ndarray, fn: np.ndarray, faces: np.ndarray, offset: float,
+                cos: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The vertices of a mesh that get the mitre offset, and their moves.
 
     vn: vertex normals (n x 3), fn: unit face normals (m x 3; zero rows for degenerate faces,
-    which constrain nothing), faces (m x 3). A vertex is sharp when its normal is not a unit
-    vector or some adjacent face with a normal has cosine below `SHARP_COS` with it.
+    which constrain nothing), faces (m x 3); `cos`: each vertex's least cosine between its
+    normal and its faces' normals, if known (the caller's, when every face has a normal).
+    A vertex is sharp when its normal is not a unit vector or some adjacent face with a
+    normal has cosine below `SHARP_COS` with it.
     Returns (indices of the sharp vertices, unit move directions (k x 3, zero where none),
     lengths of their mitre moves [m] (k,), 0 where (1) has no solution)."""
     faces = np.asarray(faces)
     valid = np.einsum("ij,ij->i", fn, fn) > 0.25
-    cos = np.full(len(vn), np.inf)
-    for k in range(3):
-        np.minimum.at(cos, faces[valid, k], np.einsum("ij,ij->i", vn[faces[valid, k]], fn[valid]))
+    every = bool(valid.all())
+    if cos is None or not every:
+        cos = np.full(len(vn), np.inf)
+        for k in range(3):
+            np.minimum.at(cos, faces[valid, k], np.einsum("ij,ij->i", vn[faces[valid, k]], fn[valid]))
+    corners = faces[valid] if not every else faces
     used = np.zeros(len(vn), dtype=bool)
-    used[faces[valid].ravel()] = True
+    used[corners.ravel()] = True
     unit = np.abs(np.einsum("ij,ij->i", vn, vn) - 1.0) < 1e-6
-    sharp = np.flatnonzero(used & ((cos < SHARP_COS) | ~unit))
+    is_sharp = used & ((cos < SHARP_COS) | ~unit)
+    sharp = np.flatnonzero(is_sharp)
     if not len(sharp):
         return sharp, np.zeros((0, 3)), np.zeros(0)
-    corner_vertex = faces[valid].ravel()
-    corner_face = np.repeat(np.flatnonzero(valid), 3)
-    keep = np.isin(corner_vertex, sharp)
-    corner_vertex, corner_face = corner_vertex[keep], corner_face[keep]
+    face_of = np.flatnonzero(valid) if not every else np.arange(len(faces))
+    hit = np.flatnonzero(is_sharp[corners].ravel())  # corners (row-major) at sharp vertices
+    corner_vertex, corner_face = corners.ravel()[hit], face_of[hit // 3]
     order = np.argsort(corner_vertex, kind="stable")
     corner_vertex, corner_face = corner_vertex[order], corner_face[order]
     bounds = np.searchsorted(corner_vertex, np.concatenate([sharp, [np.iinfo(np.int64).max]]))
     dirs, lengths = np.zeros((len(sharp), 3)), np.zeros(len(sharp))
     for i in range(len(sharp)):
-        normals = np.unique(fn[corner_face[bounds[i]:bounds[i + 1]]], axis=0)
-        d = mitre(normals, offset)
+        d = mitre(fn[corner_face[bounds[i]:bounds[i + 1]]], offset)
         length = float(np.linalg.norm(d))
         if length > 0:
             dirs[i], lengths[i] = d / length, length

@@ -25,8 +25,9 @@ def dovetail_30(square_block: bool = False) -> tuple[Solid, Solid, list[Vec]]:
     filling it (coincident faces) and standing 5 mm proud: it slides out along +-u.
 
     `square_block`: the same groove cut through an axis-aligned 80x80x20 block instead, whose
-    side faces meet the groove's flanks and floor at vertices where `planning.mesh_prep.shrink`
-    moves the flank's plane outward (a known defect: the exact test then blocks the slide)."""
+    side faces meet the groove's flanks and floor at vertices whose normal is more than 90 deg
+    from the flank (where `planning.mesh_prep.shrink` moved the flank's plane outward until it
+    used the mitre point there, and the exact test blocked the slide)."""
     groove = [(-10.0, 8.0), (10.0, 8.0), (6.0, 20.0), (6.0, 21.0), (-6.0, 21.0), (-6.0, 20.0)]
     slider = [(-10.0, 8.0), (10.0, 8.0), (6.0, 20.0), (6.0, 25.0), (-6.0, 25.0), (-6.0, 20.0)]
     yaw = -60.0  # the prisms run along y; -60 deg about z turns y to (cos 30, sin 30, 0)
