@@ -178,3 +178,26 @@ def test_dovetail_through_a_square_block_every_plane_in() -> None:
     got = check(from_manifold(base.scale((1e-3, 1e-3, 1e-3))), 5e-5, strong=True)
     assert got["outward"] > 0 and got["full"] >= got["outward"]
     check(from_manifold(moving.scale((1e-3, 1e-3, 1e-3))), 5e-5, strong=True)
+
+
+def test_industreal_tray_folded_sliver_vertices_stay_put(tmp_path: Path, outside_paths: None) -> None:
+    """The IndustReal tray (real mesh) holds sliver triangles folded back onto its bottom face:
+    vertices with normals -z and +z, where no move takes every plane in. They are not moved
+    (they used to move 4 tol out through the sliver's plane); every other plane moves in."""
+    built = build(tmp_path, ["industreal_round"])
+    if "industreal_round" not in built:
+        pytest.skip("../shared/testdata is absent")
+    path = built["industreal_round"]
+    design = load_design(path)
+    tray = PartShapes(design, path).meshes["tray"]
+    tol = FeasibilityChecker(design, path).tolerance_m
+    check(tray, tol, strong=False)  # never outward; where a plane is not moved in, none can be
+    moved = np.linalg.norm(np.asarray(shrink(tray, tol, own_normals=True).vertices) - np.asarray(tray.vertices), axis=1)
+    n, faces = _normals(tray), np.asarray(tray.faces)
+    up = np.zeros(len(moved), dtype=bool)
+    down = np.zeros(len(moved), dtype=bool)
+    up[faces[n[:, 2] > 1 - 1e-9].ravel()] = True
+    down[faces[n[:, 2] < -1 + 1e-9].ravel()] = True
+    folded = np.flatnonzero(up & down & (np.abs(np.asarray(tray.vertices)[:, 2] - tray.bounds[0, 2]) < 1e-9))
+    assert len(folded) > 0 and np.all(moved[folded] == 0)
+    assert np.count_nonzero(moved == 0) == len(folded)
