@@ -57,16 +57,27 @@ class ToolCollision(SimError):
     """The tool of `robot` (a finger link or its body) would penetrate `other` (a part id or
     `jig <id>`) `after` [s] into its trajectory (at simulated `time` [s]) by about `depth` [m]
     (`abilities.sim.tool_check`); `pairs` is ((tool, other),). The robot stopped at the last
-    instant found free."""
+    instant found free. From `gripper_close` / `gripper_open` (`abilities.sim.finger_motion`):
+    `ability` names it, `part` is the part grasped or released and `opening` [m] the pad gap
+    at the first contact; the fingers stopped there (None for a trajectory)."""
 
     code = "collision"
 
-    def __init__(self, robot: str, hit: ToolHit, time: float) -> None:
+    def __init__(self, robot: str, hit: ToolHit, time: float, ability: str = "execute_trajectory",
+                 part: str | None = None, opening: float | None = None) -> None:
         link = f"tool '{hit.tool}'" if hit.link == BODY else f"finger '{hit.link}' of tool '{hit.tool}'"
         other = hit.other if hit.other.startswith("jig ") else f"part '{hit.other}'"
-        super().__init__("execute_trajectory", f"{link} on robot '{robot}' penetrates {other} by {hit.depth * 1000:.1f} mm "
-                         f"{hit.after:.3f} s into its trajectory (t = {time:.3f} s); it stopped there")
+        if opening is None:
+            text = (f"{link} on robot '{robot}' penetrates {other} by {hit.depth * 1000:.1f} mm "
+                    f"{hit.after:.3f} s into its trajectory (t = {time:.3f} s); it stopped there")
+        else:
+            verb = "closing" if ability == "gripper_close" else "opening"
+            text = (f"{verb} gripper '{hit.tool}' on part '{part}': finger '{hit.link}' penetrates {other} by "
+                    f"{hit.depth * 1000:.1f} mm at an opening of {opening * 1000:.1f} mm ({hit.after:.3f} s into "
+                    f"{ability}, t = {time:.3f} s); the fingers stopped there")
+        super().__init__(ability, text)
         self.robot, self.tool, self.link, self.other, self.depth = robot, hit.tool, hit.link, hit.other, hit.depth
+        self.part, self.opening = part, opening
         self.after = hit.last_free
         self.time = time
         self.pairs = ((hit.tool, hit.other.removeprefix("jig ")),)

@@ -38,7 +38,7 @@ segments against it; segments are tested per link only where their boxes meet.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING
@@ -161,32 +161,50 @@ def tool_hit(services: SimServices, robot: str, times: np.ndarray, positions: np
     links = tool_links(services, tool, bool(held))
     flanges = twin.kin[robot].base @ dh_fk_many(positions)
     options = services.options.parts
-    geo = services.part_geometry()
     radius = max(s.radius for _, s in links)
 
     grasp = {} if held or tool.kind != "gripper" else _grasp_parts(services, robot, tool, flanges, t)
-    obstacles: dict[str, _Obstacle] = {}
-    for pid, p in twin.parts.items():
-        if p.robot is None:
-            obstacles[pid] = _Obstacle(geo.solid(pid), geo._local[pid], twin.part_pose(pid, t).matrix(),
-                                       tuple(e for e, g in grasp.items() if g == pid))
-    jb = services.options.jig_box
-    jig = _jig_solid(tuple(jb))
-    for j in cell.jigs:
-        pose = j.pose.matrix() @ np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -jb[2] / 2], [0, 0, 0, 1.0]])
-        obstacles[f"jig {j.id}"] = _Obstacle(jig, jig.mesh, pose)
+    obstacles = static_obstacles(services, t, grasp)
     margin = options.deviation + step_bound(flanges, radius)
     static = {k: o for k, o in obstacles.items() if near_box(flanges, radius, *world_box(o.solid.corners, o.pose), margin).any()}
     hit = _sweep(tool.id, links, flanges, times, static, _ends(tool, flanges), options)
     if hit is not None:
         return hit
-    for pid, mk in carried_poses(twin, robot, t + np.asarray(times, dtype=float)).items():
-        rel = relative(flanges, mk)
+    return carried_hit(services, robot, tool.id, links, flanges, times, t)
+
+
+def static_obstacles(services: SimServices, t: float, grasp: Mapping[int, str] | None = None,
+                     also: str | None = None) -> dict[str, _Obstacle]:
+    """The obstacles standing still at `t` [s]: every part no robot holds (and `also`, a part
+    id, held or not), keyed by part id, and the jigs' stand-in boxes, keyed `jig <id>`;
+    `grasp`: the motion's end (0 start, 1 end) -> its grasp part (`grasp_part.py`)."""
+    twin, geo, grasp = services.twin, services.part_geometry(), grasp or {}
+    obstacles: dict[str, _Obstacle] = {}
+    for pid, p in twin.parts.items():
+        if p.robot is None or pid == also:
+            obstacles[pid] = _Obstacle(geo.solid(pid), geo._local[pid], twin.part_pose(pid, t).matrix(),
+                                       tuple(e for e, g in grasp.items() if g == pid))
+    jb = services.options.jig_box
+    jig = _jig_solid(tuple(jb))
+    for j in services.ctx.cell.jigs:
+        pose = j.pose.matrix() @ np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -jb[2] / 2], [0, 0, 0, 1.0]])
+        obstacles[f"jig {j.id}"] = _Obstacle(jig, jig.mesh, pose)
+    return obstacles
+
+
+def carried_hit(services: SimServices, robot: str, tool: str, links: Sequence[tuple[str, _Link]], poses: np.ndarray,
+                times: np.ndarray, t: float, exclude: Collection[str] = ()) -> ToolHit | None:
+    """The first hit of `links` moved through `poses` (N x 4 x 4, cell frame) at `times` [s]
+    from `t` on the parts the other robots carry then (`carried.py`, the relative motion)."""
+    geo, options = services.part_geometry(), services.options.parts
+    radius = max(s.radius for _, s in links)
+    for pid, mk in carried_poses(services.twin, robot, t + np.asarray(times, dtype=float), exclude).items():
+        rel = relative(poses, mk)
         lo, hi = geo.solid(pid).mesh.bounds
         if not near_box(rel, radius, lo, hi, options.deviation + step_bound(rel, radius)).any():
             continue
         moving = {pid: _Obstacle(geo.solid(pid), geo._local[pid], np.eye(4))}
-        hit = _sweep(tool.id, links, rel, times, moving, [], options)
+        hit = _sweep(tool, links, rel, times, moving, [], options)
         if hit is not None:
             return hit
     return None

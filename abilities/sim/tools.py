@@ -12,7 +12,8 @@ import trimesh
 
 from abilities.registry import did_you_mean
 from abilities.sim.context import SimContext, UnknownName
-from abilities.sim.errors import FingerCollision, SimError, Unsupported
+from abilities.sim.errors import FingerCollision, SimError, ToolCollision, Unsupported
+from abilities.sim.finger_motion import finger_sweep
 from abilities.sim.fingers import finger_hits, finger_meshes, finger_objects, max_opening
 from abilities.sim.grasp_check import closing_width, stroke
 from abilities.sim.grasp_part import Release
@@ -73,9 +74,10 @@ class ToolServices:
             if limit is not None and width > limit:
                 raise SimError("gripper_close", f"part '{p.id}' is {width * 1000:.1f} mm wide between the fingers of "
                                f"'{tool.id}' (TCP y), more than its {limit * 1000:g} mm stroke")
-            self.twin.finger_width[tool.id] = width
             if self.options.check_fingers and _is_2f85(tool):
                 self._check_fingers(tool, robot, p.id, width, t)
+                self._sweep_fingers("gripper_close", tool, robot, p.id, max_opening(), width, t)
+            self.twin.finger_width[tool.id] = width
         self.twin.attach(p.id, robot, tool.id, t)
         self.twin.released.pop(robot, None)
         return None, self._nominal("gripper_close")
@@ -97,12 +99,24 @@ class ToolServices:
         if hits:
             raise FingerCollision(tool.id, part, max(hits, key=lambda h: h.depth))
 
+    def _sweep_fingers(self, ability: str, tool: Tool, robot: str, part: str, w0: float, w1: float, t: float) -> None:
+        """The 2F-85's finger links moving from opening `w0` to `w1` [m] over the ability's
+        nominal duration must not penetrate anything but `part`'s contact with the pads
+        (`finger_motion.py`); a hit is a `ToolCollision` naming the link, the other object,
+        the depth and the opening."""
+        found = finger_sweep(cast("SimServices", self), robot, tool, part, w0, w1, t, self._nominal(ability))
+        if found is not None:
+            raise ToolCollision(robot, found.hit, t + found.hit.after, ability, part, found.opening)
+
     def do_gripper_open(self, a: Mapping[str, Any], t: float) -> Result:
         tool, robot = self._tool(a["gripper"], "gripper", "gripper_open")
         p = self._present(a["part"])
         if p.tool != tool.id:
             raise SimError("gripper_open", f"gripper '{tool.id}' does not hold part '{p.id}' "
                            f"(it holds: {', '.join(self.twin.held_by(tool.id)) or 'nothing'})")
+        width = self.twin.finger_width.get(tool.id)
+        if self.options.check_fingers and _is_2f85(tool) and width is not None:
+            self._sweep_fingers("gripper_open", tool, robot, p.id, width, max_opening(), t)
         self.twin.detach(p.id, t)
         self.twin.released[robot] = Release(tool.id, p.id, self.twin.flange(robot, t).matrix())
         self.twin.finger_width.pop(tool.id, None)

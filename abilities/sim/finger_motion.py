@@ -1,0 +1,126 @@
+"""The 2F-85's fingers swept through their closing and opening motion (`gripper_close`, `gripper_open`).
+
+The fingers do not jump between openings: each link travels on the linkage's arcs (the pads
+stay parallel and go about 12 mm further from the flange closed at 40 mm than fully open).
+At `gripper_close` (fully open, `fingers.max_opening`, to the grasp width) and `gripper_open`
+(the grasp width to fully open) each finger link is moved through its intermediate openings
+and checked with the tool check's machinery (`tool_check._sweep`: straight translations within
+`PartCheckOptions.deviation` of the real motion, each tested by its start pose, its swept
+volume and segment queries) against the obstacles `tool_check.static_obstacles` gives at the
+call's time (every part no robot holds, shrunk by the design's tolerance, and the jigs'
+stand-in boxes) and the parts the other robots carry then (`tool_check.carried_hit`). The
+grasped (released) part is an obstacle of every link but the inner pads: the pads' stop at
+its width is the grasp's contact, checked at the closed opening by `fingers.py`.
+
+Sampling (why nothing is skipped): the link poses are taken on one grid of `finger_joint`
+values over [0, `Q_MAX`] (built once), fine enough that no point of any link moves more than
+`deviation / 4` between two grid samples (`carried.step_bound`, translation plus angle x the
+link's reach from its frame); the motion's samples are its two end openings and the grid
+values between them. `part_check.segments` joins samples into straight translations that stay
+within `deviation` of every sample (rotation counted), and between two samples a point moves
+at most `deviation / 4`; so every point of the real sweep lies within `1.25 * deviation`
+(0.625 mm by default) of the tested sweep, which is exact. A penetration deeper than that
+(into a part already shrunk by the tolerance) cannot be skipped, however thin the obstacle.
+
+Time: the twin gives `gripper_close` / `gripper_open` their nominal duration (the registry's,
+0.5 s) and moves the pads at a constant speed over it, so a hit's time is the fraction of the
+opening travelled; `FingerSweepHit.opening` [m] is the pad gap at the first contact. The depth
+is the tool check's (`tool_check._locate`: the deepest common solid of the link's mesh and the
+unshrunk obstacle on the samples of the segment where contact starts).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from abilities.sim.carried import step_bound
+from abilities.sim.fingers import (
+    PADS,
+    Q_MAX,
+    joint_for_width,
+    link_mesh,
+    link_poses,
+    max_opening,
+    mount,
+    opening,
+)
+from abilities.sim.tool_check import ToolHit, _Link, _sweep, carried_hit, static_obstacles
+from fcm.cell import Tool
+
+if TYPE_CHECKING:
+    from abilities.sim.services import SimServices
+
+
+@dataclass(frozen=True)
+class FingerSweepHit:
+    """A finger link's hit while the gripper closes or opens: `hit` (its `after` [s] into
+    the ability) and the pad gap `opening` [m] at the first contact."""
+
+    hit: ToolHit
+    opening: float
+
+
+@cache
+def _link(name: str) -> _Link:
+    """Finger link `name`'s solid in its own frame (built once)."""
+    return _Link(link_mesh(name))
+
+
+@cache
+def _grid(step: float) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """`finger_joint` values (N) over [0, Q_MAX], their openings [m] (N) and each finger
+    link's pose at them (N x 4 x 4, URDF base frame), fine enough that no link point moves
+    more than `step` [m] between two samples (doubled until it holds)."""
+    n = 65
+    while True:
+        qs = np.linspace(0.0, Q_MAX, n)
+        per = [link_poses(float(q)) for q in qs]
+        poses = {k: np.stack([p[k] for p in per]) for k in per[0]}
+        if all(step_bound(m, _link(k).radius) <= step for k, m in poses.items()):
+            return qs, np.array([opening(float(q)) for q in qs]), poses
+        n = 2 * n - 1
+
+
+def _samples(w0: float, w1: float, step: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The openings (N, [m]) of a motion from `w0` to `w1` [m] (its ends and the grid between)
+    and each link's poses at them (N x 4 x 4, URDF base frame)."""
+    qs, widths, poses = _grid(step)
+    q0, q1 = joint_for_width(w0), joint_for_width(w1)
+    lo, hi = min(q0, q1), max(q0, q1)
+    inner = np.flatnonzero((qs > lo) & (qs < hi))
+    if q1 < q0:
+        inner = inner[::-1]
+    ends = [link_poses(q0), link_poses(q1)]
+    out = {k: np.concatenate([ends[0][k][None], m[inner], ends[1][k][None]]) for k, m in poses.items()}
+    return np.concatenate([[w0], widths[inner], [w1]]), out
+
+
+def finger_sweep(services: SimServices, robot: str, tool: Tool, part: str, w0: float, w1: float,
+                 t: float, duration: float) -> FingerSweepHit | None:
+    """The first hit of the 2F-85 `tool`'s finger links on `robot`, its flange standing at
+    its pose at `t` [s], moving from opening `w0` to `w1` [m] over `duration` [s] around
+    `part` (the part grasped or released; see the module docstring), or None."""
+    options = services.options.parts
+    w0, w1 = min(w0, max_opening()), min(w1, max_opening())
+    widths, poses = _samples(w0, w1, options.deviation / 4)
+    travel = abs(w1 - w0)
+    times = duration * (np.abs(widths - w0) / travel if travel > 0 else np.zeros(len(widths)))
+    base = services.twin.flange(robot, t).matrix() @ mount(tool.tcp.matrix())
+    obstacles = static_obstacles(services, t, also=part)
+    hits = []
+    for name in sorted(poses):
+        cell = base @ poses[name]
+        links = ((name, _link(name)),)
+        mine = {k: o for k, o in obstacles.items() if not (k == part and name in PADS)}
+        hit = _sweep(tool.id, links, cell, times, mine, [], options)
+        hit = hit or carried_hit(services, robot, tool.id, links, cell, times, t, exclude=(part,))
+        if hit is not None:
+            hits.append(hit)
+    if not hits:
+        return None
+    first = min(hits, key=lambda h: (h.after, -h.depth))
+    return FingerSweepHit(first, float(np.interp(first.after, times, widths)))
