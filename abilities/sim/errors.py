@@ -58,8 +58,9 @@ class ToolCollision(SimError):
     `jig <id>`) `after` [s] into its trajectory (at simulated `time` [s]) by about `depth` [m]
     (`abilities.sim.tool_check`); `pairs` is ((tool, other),). The robot stopped at the last
     instant found free. From `gripper_close` / `gripper_open` (`abilities.sim.finger_motion`):
-    `ability` names it, `part` is the part grasped or released and `opening` [m] the pad gap
-    at the first contact; the fingers stopped there (None for a trajectory)."""
+    `ability` names it, `part` is the part grasped or released, `opening` [m] the pad gap
+    at the first contact (the fingers stopped there; None for a trajectory) and `depth` how
+    deep the link would go over the rest of the motion."""
 
     code = "collision"
 
@@ -72,9 +73,9 @@ class ToolCollision(SimError):
                     f"{hit.after:.3f} s into its trajectory (t = {time:.3f} s); it stopped there")
         else:
             verb = "closing" if ability == "gripper_close" else "opening"
-            text = (f"{verb} gripper '{hit.tool}' on part '{part}': finger '{hit.link}' penetrates {other} by "
-                    f"{hit.depth * 1000:.1f} mm at an opening of {opening * 1000:.1f} mm ({hit.after:.3f} s into "
-                    f"{ability}, t = {time:.3f} s); the fingers stopped there")
+            text = (f"{verb} gripper '{hit.tool}' on part '{part}': finger '{hit.link}' meets {other} at an opening "
+                    f"of {opening * 1000:.1f} mm ({hit.after:.3f} s into {ability}, t = {time:.3f} s) and would "
+                    f"penetrate it by {hit.depth * 1000:.1f} mm; the fingers stopped there")
         super().__init__(ability, text)
         self.robot, self.tool, self.link, self.other, self.depth = robot, hit.tool, hit.link, hit.other, hit.depth
         self.part, self.opening = part, opening

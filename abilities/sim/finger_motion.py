@@ -25,17 +25,20 @@ at most `deviation / 4`; so every point of the real sweep lies within `1.25 * de
 Time: the twin gives `gripper_close` / `gripper_open` their nominal duration (the registry's,
 0.5 s) and moves the pads at a constant speed over it, so a hit's time is the fraction of the
 opening travelled; `FingerSweepHit.opening` [m] is the pad gap at the first contact. The depth
-is the tool check's (`tool_check._locate`: the deepest common solid of the link's mesh and the
-unshrunk obstacle on the samples of the segment where contact starts).
+[m] is how deep the link would go had the motion gone on: the thickest common solid
+(`planning.sweep.overlap_depth`) of its mesh and the unshrunk obstacle over `DEPTH_SAMPLES`
+openings from the first contact to the motion's end (for a part another robot carries, the
+tool check's depth on the segment where contact starts, `tool_check._locate`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 from typing import TYPE_CHECKING
 
 import numpy as np
+import trimesh
 
 from abilities.sim.carried import step_bound
 from abilities.sim.fingers import (
@@ -50,9 +53,14 @@ from abilities.sim.fingers import (
 )
 from abilities.sim.tool_check import ToolHit, _Link, _sweep, carried_hit, static_obstacles
 from fcm.cell import Tool
+from planning.sweep import overlap_depth
 
 if TYPE_CHECKING:
     from abilities.sim.services import SimServices
+
+
+DEPTH_SAMPLES = 96
+"""How many openings, from the first contact to the motion's end, the depth is measured at."""
 
 
 @dataclass(frozen=True)
@@ -111,7 +119,7 @@ def finger_sweep(services: SimServices, robot: str, tool: Tool, part: str, w0: f
     times = duration * (np.abs(widths - w0) / travel if travel > 0 else np.zeros(len(widths)))
     base = services.twin.flange(robot, t).matrix() @ mount(tool.tcp.matrix())
     obstacles = static_obstacles(services, t, also=part)
-    hits = []
+    hits: list[tuple[ToolHit, np.ndarray]] = []
     for name in sorted(poses):
         cell = base @ poses[name]
         links = ((name, _link(name)),)
@@ -119,8 +127,21 @@ def finger_sweep(services: SimServices, robot: str, tool: Tool, part: str, w0: f
         hit = _sweep(tool.id, links, cell, times, mine, [], options)
         hit = hit or carried_hit(services, robot, tool.id, links, cell, times, t, exclude=(part,))
         if hit is not None:
-            hits.append(hit)
+            hits.append((hit, cell))
     if not hits:
         return None
-    first = min(hits, key=lambda h: (h.after, -h.depth))
+    first, cell = min(hits, key=lambda h: (h[0].after, -h[0].depth))
+    o = obstacles.get(first.other)
+    if o is not None:  # standing still: how deep the link would go over the rest of the motion
+        first = replace(first, depth=_deepest(first.link, cell, o.mesh.copy().apply_transform(o.pose),
+                                              int(np.searchsorted(times, first.after)), first.depth))
     return FingerSweepHit(first, float(np.interp(first.after, times, widths)))
+
+
+def _deepest(link: str, poses: np.ndarray, other: trimesh.Trimesh, start: int, fallback: float) -> float:
+    """The thickest common solid [m] (`planning.sweep.overlap_depth`) of `link`'s mesh at
+    `poses[start:]` (at most `DEPTH_SAMPLES` of them, evenly spread, the last included) and
+    `other` (unshrunk, placed); `fallback` if none can be computed (a non-manifold mesh)."""
+    idx = np.unique(np.linspace(start, len(poses) - 1, min(DEPTH_SAMPLES, len(poses) - start)).round().astype(int))
+    mesh = link_mesh(link)
+    return max(overlap_depth(mesh.copy().apply_transform(poses[i]), other, 0.0) for i in idx) or fallback

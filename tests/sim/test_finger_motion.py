@@ -27,6 +27,7 @@ from sim_fixtures import Caller
 from abilities.sim.backend import SimBackend
 from abilities.sim.errors import ToolCollision
 from abilities.sim.fingers import finger_meshes, max_opening
+from abilities.sim.part_check import PartCheckOptions
 from fcm.mesh import part_mesh
 from fcm.pose import Pose
 
@@ -86,7 +87,8 @@ def _scan(backend: SimBackend, link: str, other: str, w0: float, w1: float) -> l
 def test_closing_pads_cross_a_neighbour_both_end_states_clear(backend: SimBackend, call: Caller) -> None:
     _scene(backend, call, 0.003)  # the approach passes: the open fingers stay above B
     with pytest.raises(ToolCollision, match=r"closing gripper 'gripper' on part 'A': finger '(left|right)_inner_finger_pad' "
-                                            r"penetrates part 'B' by \d+\.\d mm at an opening of \d+\.\d mm") as err:
+                                            r"meets part 'B' at an opening of \d+\.\d mm \(0\.\d+ s into gripper_close, "
+                                            r"t = \d+\.\d+ s\) and would penetrate it by \d+\.\d mm") as err:
         call("gripper_close", gripper="gripper", part="A")
     e = err.value
     assert e.ability == "gripper_close" and e.other == "B" and e.part == "A" and e.pairs == (("gripper", "B"),)
@@ -94,14 +96,15 @@ def test_closing_pads_cross_a_neighbour_both_end_states_clear(backend: SimBacken
     scan = _scan(backend, e.link, "B", max_opening(), 0.040)
     assert scan[0][1] == 0.0 and scan[-1][1] == 0.0  # both end states clear of B
     deep = max(th for _, th in scan)
-    assert deep > 0.001
-    # the first contact: the widest opening where the pad enters B deeper than the tolerance
-    # (0.5 mm, the meshes the sweep reads are shrunk by it) plus the sweep's 0.625 mm bound
-    tol = backend.services.part_geometry().tolerance
-    first = next(w for w, th in scan if th > 0.0)
-    last_free = max(w for w, th in scan if w > e.opening and th <= tol) if e.opening < first else first
-    assert first + 2.5e-4 >= e.opening >= min(last_free, first) - 1.2e-3
-    assert 0.0 < e.depth <= deep + 2e-4
+    assert deep > 0.002
+    # the first contact: no later than where the pad is `SURE` into B (the tolerance B is
+    # shrunk by, plus the sweep's 1.25 x deviation bound), no earlier than where it touches
+    sure = backend.services.part_geometry().tolerance + 1.25 * PartCheckOptions().deviation
+    touches = next(w for w, th in scan if th > 0.0)
+    inside = next(w for w, th in scan if th > sure)
+    assert inside - 2.5e-4 <= e.opening <= touches + 2.5e-4
+    assert e.depth == pytest.approx(deep, abs=3e-4)  # how deep it would go had it closed on
+    assert e.time > 0 and 0 < e.after < backend.registry["gripper_close"].duration
 
 
 def test_a_neighbour_15_mm_beyond_the_closed_pad_lets_it_grasp(backend: SimBackend, call: Caller) -> None:
@@ -121,10 +124,14 @@ def test_opening_into_a_neighbour_fails_the_release(backend: SimBackend, call: C
     a = backend.services.twin.parts["A"]
     a_pose = backend.part_poses()["A"]
     backend.services.twin.parts["B"].pose = a_pose * Pose.translation(0, 0.020 + PAD + 0.003 + 0.020, -DROP - 0.020)
-    with pytest.raises(ToolCollision, match=r"opening gripper 'gripper' on part 'A': finger '\w+' penetrates part 'B'") as err:
+    with pytest.raises(ToolCollision, match=r"opening gripper 'gripper' on part 'A': finger '\w+' meets part 'B' at an opening") as err:
         call("gripper_open", gripper="gripper", part="A")
     e = err.value
     assert e.ability == "gripper_open" and e.other == "B" and a.robot == "ur_right"  # still held
     scan = _scan(backend, e.link, "B", 0.040, max_opening())
     assert scan[0][1] == 0.0 and scan[-1][1] == 0.0 and max(th for _, th in scan) > 0.001
-    assert 0.040 < e.opening < max_opening()
+    sure = backend.services.part_geometry().tolerance + 1.25 * PartCheckOptions().deviation
+    inside = next(w for w, th in scan if th > sure)
+    touches = next(w for w, th in scan if th > 0.0)
+    assert touches - 2.5e-4 <= e.opening <= inside + 2.5e-4  # opening: the gap grows
+    assert e.depth == pytest.approx(max(th for _, th in scan), abs=3e-4)
