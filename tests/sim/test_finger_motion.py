@@ -78,7 +78,7 @@ def _scan(backend: SimBackend, link: str, other: str, w0: float, w1: float) -> l
     d = services.ctx.design
     b = part_mesh(d, d.source, d.part(other)).copy().apply_transform(backend.part_poses()[other].matrix())
     out = []
-    for w in np.linspace(w0, w1, int(round(abs(w1 - w0) / 2.5e-4)) + 1):
+    for w in np.linspace(w0, w1, round(abs(w1 - w0) / 2.5e-4) + 1):
         m = finger_meshes(float(w), tool.tcp.matrix())[link].apply_transform(flange)
         out.append((float(w), _thickness(m, b)))
     return out
