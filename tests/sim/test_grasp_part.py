@@ -114,7 +114,8 @@ def _released_off_centre(backend: SimBackend, call: Caller) -> Pose:
     """ur_right's TCP put 30 mm off A's centre along A's y before A is spawned (no part in
     the way), then A spawned in jig_a, put in the gripper (the grasp forged off centre) and
     released: the open fingers' left pad (43 mm off the TCP) stands 13 mm inside A's face.
-    Returns the TCP."""
+    The forged grasp has the fingers in A already, so the release is made without the finger
+    checks (the opening sweep, `finger_motion.py`, rightly finds them in A). Returns the TCP."""
     a = backend.services.ctx.jig_part_pose("jig_a", "A")
     tcp = a * Pose.translation(0, 0.030, 0) * GRASP
     _move(call, tcp)
@@ -124,7 +125,10 @@ def _released_off_centre(backend: SimBackend, call: Caller) -> Pose:
     p.robot, p.tool = "ur_right", "gripper"
     p.offset = services.twin.flange("ur_right", backend.now()).inverse() * p.pose
     services.twin.finger_width["gripper"] = 0.040
+    options = services.options
+    services.options = replace(options, check_fingers=False)
     call("gripper_open", gripper="gripper", part="A")
+    services.options = options
     return tcp
 
 
