@@ -18,9 +18,10 @@ values over [0, `Q_MAX`] (built once), fine enough that no point of any link mov
 link's reach from its frame); the motion's samples are its two end openings and the grid
 values between them. `part_check.segments` joins samples into straight translations that stay
 within `deviation` of every sample (rotation counted), and between two samples a point moves
-at most `deviation / 4` (1025 grid values, 0.78 mrad apart: on the linkage's smooth arcs
-the path between two samples strays from their chord by under a micrometre); so every point of the real sweep lies within `1.25 * deviation`
-(0.625 mm by default) of the tested sweep, which is exact. A penetration deeper than that
+at most `deviation / 4` (at the default 0.5 mm: 1025 grid values, 0.78 mrad apart; on the
+linkage's smooth arcs the path between two samples strays from their chord by under a
+micrometre); so every point of the real sweep lies within `1.25 * deviation` (0.625 mm by
+default) of the tested sweep, which is exact. A penetration deeper than that
 (into a part already shrunk by the tolerance) cannot be skipped, however thin the obstacle.
 
 Time: the twin gives `gripper_close` / `gripper_open` their nominal duration (the registry's,
