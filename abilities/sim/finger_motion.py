@@ -44,6 +44,7 @@ import trimesh
 
 from abilities.sim.carried import step_bound
 from abilities.sim.fingers import (
+    PAD_HALF_THICKNESS,
     PADS,
     Q_MAX,
     joint_for_width,
@@ -51,7 +52,6 @@ from abilities.sim.fingers import (
     link_poses,
     max_opening,
     mount,
-    opening,
 )
 from abilities.sim.tool_check import ToolHit, _Link, _sweep, carried_hit, static_obstacles
 from fcm.cell import Tool
@@ -84,15 +84,19 @@ def _link(name: str) -> _Link:
 def _grid(step: float) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     """`finger_joint` values (N) over [0, Q_MAX], their openings [m] (N) and each finger
     link's pose at them (N x 4 x 4, URDF base frame), fine enough that no link point moves
-    more than `step` [m] between two samples (doubled until it holds)."""
-    n = 65
+    more than `step` [m] between two samples: 65 samples, then the doubling (2n - 1) that a
+    point's move, proportional to the spacing, says is needed, doubled again until it holds."""
+    n, guess = 65, True
     while True:
         qs = np.linspace(0.0, Q_MAX, n)
         per = [link_poses(float(q)) for q in qs]
         poses = {k: np.stack([p[k] for p in per]) for k in per[0]}
-        if all(step_bound(m, _link(k).radius) <= step for k, m in poses.items()):
-            return qs, np.array([opening(float(q)) for q in qs]), poses
-        n = 2 * n - 1
+        worst = max(step_bound(m, _link(k).radius) for k, m in poses.items())
+        if worst <= step:
+            gap = np.linalg.norm(poses[PADS[0]][:, :3, 3] - poses[PADS[1]][:, :3, 3], axis=1)
+            return qs, gap - 2 * PAD_HALF_THICKNESS, poses  # = `opening(q)` on each
+        times = 2 ** max(1, int(np.ceil(np.log2(worst / step)))) if guess else 2
+        n, guess = (n - 1) * times + 1, False
 
 
 def _samples(w0: float, w1: float, step: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
