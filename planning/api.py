@@ -173,7 +173,7 @@ def plan(design: Design | PathLike, cell: Cell | PathLike, tooling: ToolingDatab
     out_path = Path(out) if out is not None else (Path.cwd() / "bop.json")
     access = FastenerAccess(d) if fastener_access else None
     fixture_check = FixtureCheck(d, c, check) if fixtures else None
-    reach = Reachability(c, d) if reachability else None
+    reach = Reachability(c, d, tooling=db) if reachability else None
     outcomes = []
     for s in seqs:
         outcomes.append(evaluate(d, s, c, db, book, out_path, access, fixture_check, reach))

@@ -10,8 +10,11 @@ at its assembled pose after. Each operation makes the moves its PL template make
 solution checked against the collision world, then a collision-free joint path), a straight
 move to the target (`plan_linear`, waypoint by waypoint), the action, and the straight move
 back; `go_home` plans to the home joints. Allowed contacts are the twin's: the design's joints
-between parts present, a held part and the jig it leaves, and the gripper with a free part
-whose bounding box (grown by `grasp_tolerance`) holds the start or the goal TCP.
+between parts present, a held part and the jig it leaves, and, while the gripper holds nothing,
+the gripper with the twin's grasp parts (`abilities.sim.grasp_part`, the tool check's rule):
+the part it released last, on a move starting where it let it go (the retreat), and the part
+whose known grasp (the BOP's picks and transfers, the tooling database's) the goal TCP is at.
+Any other part near the TCP is an obstacle.
 
 At the end of every insertion or press (a `place`, `press` or `transfer`), a Robotiq 2F-85's
 fingers closed to the grasp width (the part's width along the TCP y at its pick) are tested
@@ -43,6 +46,7 @@ from fcm.cell import Cell, Tool
 from fcm.design import Design
 from fcm.mesh import mesh_path, part_mesh
 from fcm.pose import Pose
+from fcm.tooling import ToolingDatabase
 from planning.errors import CellSnapshot, PlanningInputError, ReachabilityError
 from planning.finger_clearance import FingerClearance, FingersCollide, is_2f85
 
@@ -51,10 +55,11 @@ __all__ = ["CellSnapshot", "ReachOptions", "Reachability", "ReachabilityError", 
 
 if TYPE_CHECKING:
     from abilities.motion_planner import CellState, MotionPlanner
+    from abilities.sim.grasp_part import Release
 
 GRASP_TOLERANCE = 0.02
-"""A gripper TCP this far [m] outside a part's bounding box may touch it (the twin's
-`SimOptions.grasp_tolerance`)."""
+"""[m] the twin's `SimOptions.grasp_tolerance`: an end TCP this far from a known grasp (or,
+for a part with none, from its bounding box) is at it (`abilities.sim.grasp_part`)."""
 
 
 PATH_TIMEOUT = 10.0
@@ -102,7 +107,8 @@ class _Walk:
     """The cell state along the BOP, and the moves of each operation on it."""
 
     def __init__(self, planner: MotionPlanner, cell: Cell, design: Design, design_file: Path, options: ReachOptions,
-                 clearance: FingerClearance | None = None) -> None:
+                 clearance: FingerClearance | None = None, bop: BOP | None = None,
+                 tooling: ToolingDatabase | None = None) -> None:
         from abilities.motion_planner import PartState
 
         self.planner, self.cell, self.design, self.options = planner, cell, design, options
@@ -117,6 +123,9 @@ class _Walk:
         self._bounds = {p.id: part_mesh(design, design_file, p).bounds for p in design.parts}
         self.widths: dict[str, float | None] = {}  # held part -> closing width at its pick [m]
         self._clearance = clearance
+        self.bop, self.tooling = bop, tooling
+        self.released: dict[str, Release] = {}  # robot -> its gripper's last release (the twin's `released`)
+        self._grasps: dict[str, dict[str, tuple[np.ndarray, ...]]] = {}  # tool id -> part id -> known grasps
 
     def state(self) -> CellState:
         from abilities.motion_planner import CellState
@@ -128,20 +137,23 @@ class _Walk:
         allowed = [(a, b) for j in self.design.joints for a, b in [j.parts] if a in self.parts and b in self.parts]
         return CellState(robots={k: list(v) for k, v in self.joints.items()}, parts=parts, allowed_contacts=allowed)
 
-    def _gap(self, part: str, pose: Pose, point: np.ndarray) -> float:
-        local = pose.inverse().apply(np.asarray([point]))[0]
-        lo, hi = self._bounds[part]
-        return float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi))))
-
     def _grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:
-        tool = self.cell.robot(robot).tool
-        if tool is None or self.cell.tool(tool).kind != "gripper":
+        """`state` plus the twin's grasp-part contacts for a move of `robot` to the TCP `target`
+        (`abilities.sim.grasp_part`; `SimServices.grasp_contacts` on the twin's state)."""
+        from abilities.sim.grasp_part import grasp_part_at, grasps_of, released_part
+
+        tid = self.cell.robot(robot).tool
+        tool = self.cell.tool(tid) if tid else None
+        if tool is None or tool.kind != "gripper" or any(p.attached_to in (tid, robot) for p in state.parts):
             return state
-        start = np.asarray(self.planner.fk(robot, state.robots[robot]).position)
-        goal = np.asarray(target.position)
-        tol = self.options.grasp_tolerance
-        extra = [(tool, p.id) for p in state.parts if p.attached_to is None
-                 and min(self._gap(p.id, p.pose, start), self._gap(p.id, p.pose, goal)) <= tol]
+        if tool.id not in self._grasps:
+            self._grasps[tool.id] = grasps_of(self.bop, self.tooling, self.design, tool)
+        free = {p.id: p.pose.matrix() for p in state.parts if p.attached_to is None}
+        flange = self.planner.kin[robot].flange(np.asarray(state.robots[robot], dtype=float))
+        ends = {released_part(self.released.get(robot), tool.id, free, flange),
+                grasp_part_at(free, self._grasps[tool.id], self._bounds.__getitem__, target.matrix(),
+                              self.options.grasp_tolerance)}
+        extra = [(tool.id, pid) for pid in sorted(p for p in ends if p is not None)]
         return state.model_copy(update={"allowed_contacts": [*state.allowed_contacts, *extra]}) if extra else state
 
     def _flange(self, robot: str) -> Pose:
@@ -216,11 +228,18 @@ class _Walk:
             tcp = (self._flange(robot) * gripper.tcp).matrix()
             self.widths[part] = self.clearance().width(part, self.parts[part].pose.matrix(), tcp)
         self.offset[part] = (robot, self._flange(robot).inverse() * self.parts[part].pose)
+        self.released.pop(robot, None)  # the twin's gripper_close
         self.parts[part] = self.parts[part].model_copy(update={"attached_to": tool or robot})
 
-    def release(self, part: str, pose: Pose) -> None:
-        """Released where it is (the twin's `detach`); `pose`, the planned one, is not used."""
+    def release(self, part: str, pose: Pose, robot: str) -> None:
+        """Released by `robot` where it is (the twin's `detach`, and `gripper_open`'s record
+        of the release); `pose`, the planned one, is not used."""
         del pose
+        tid = self.cell.robot(robot).tool
+        if tid is not None and self.cell.tool(tid).kind == "gripper":
+            from abilities.sim.grasp_part import Release
+
+            self.released[robot] = Release(tid, part, self._flange(robot).matrix())
         self.offset.pop(part, None)
         self.parts[part] = self.parts[part].model_copy(update={"attached_to": None})
         self.jig[part] = None
@@ -299,11 +318,13 @@ def _vec(v: list[float]) -> str:
 
 def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path | None = None,
                        options: ReachOptions | None = None, planner: MotionPlanner | None = None,
-                       titles: dict[str, str] | None = None, clearance: FingerClearance | None = None) -> int:
+                       titles: dict[str, str] | None = None, clearance: FingerClearance | None = None,
+                       tooling: ToolingDatabase | None = None) -> int:
     """Make every move of every operation of `bop` on the cell state of that point of the
     sequence; raises `ReachabilityError` at the first that fails. Returns the number of moves
     checked. `titles` maps operation ids to the names used in the message (default: step
-    names); `clearance`, the design's parts for the closed-finger test (built if None)."""
+    names); `clearance`, the design's parts for the closed-finger test (built if None);
+    `tooling`, the database whose grasps the twin also knows (the grasp parts, above)."""
     from abilities.motion_planner import MotionPlanner, PlannerOptions, PlanningFailure
 
     dfile = design_file or design.source
@@ -311,7 +332,7 @@ def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path |
         raise ValueError(f"design '{design.name}' was not loaded from a file: its meshes cannot be found")
     opts = options or ReachOptions()
     planner = planner or MotionPlanner(cell, PlannerOptions(timeout=opts.timeout))
-    walk = _Walk(planner, cell, design, Path(dfile), opts, clearance)
+    walk = _Walk(planner, cell, design, Path(dfile), opts, clearance, bop, tooling)
     checked = 0
     for op in run_order(bop):
         robot = op.resources.get("robot") or ""
@@ -322,7 +343,7 @@ def check_reachability(bop: BOP, cell: Cell, design: Design, design_file: Path |
                 elif kind == "attach":
                     walk.attach(arg, robot)
                 elif kind == "release":
-                    walk.release(*arg)
+                    walk.release(*arg, robot)
                 elif kind == "fingers":
                     walk.fingers(robot, arg)
                 else:
@@ -341,8 +362,9 @@ class Reachability:
     (so that `aaplan plan --no-reachability` never imports pinocchio)."""
 
     def __init__(self, cell: Cell, design: Design, design_file: Path | None = None,
-                 options: ReachOptions | None = None) -> None:
+                 options: ReachOptions | None = None, tooling: ToolingDatabase | None = None) -> None:
         self.cell, self.design, self.design_file, self.options = cell, design, design_file, options or ReachOptions()
+        self.tooling = tooling
         self._planner: MotionPlanner | None = None
         self._clearance: FingerClearance | None = None
         self.moves = 0
@@ -367,4 +389,4 @@ class Reachability:
         if self._clearance is None:
             self._clearance = FingerClearance(self.design, self.design_file or self.design.source)
         self.moves += check_reachability(bop, self.cell, self.design, self.design_file, self.options, self._planner,
-                                         clearance=self._clearance)
+                                         clearance=self._clearance, tooling=self.tooling)

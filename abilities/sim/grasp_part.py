@@ -21,14 +21,18 @@ release, and no other part. Which part, from the twin's own state [m, rad, cell 
 from __future__ import annotations
 
 import weakref
+from collections.abc import Callable, Container, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from abilities.sim.part_check import rotation_angle
+from fcm.bop import BOP
 from fcm.cell import Tool
+from fcm.design import Design
 from fcm.pose import Pose
+from fcm.tooling import ToolingDatabase
 
 if TYPE_CHECKING:
     from abilities.sim.services import SimServices
@@ -53,17 +57,16 @@ class Release:
 _GRASPS: weakref.WeakKeyDictionary[SimServices, dict[str, dict[str, tuple[np.ndarray, ...]]]] = weakref.WeakKeyDictionary()
 """Per services object (one run), per tool id: the known grasps (built on first use)."""
 
+Bounds = Callable[[str], tuple[np.ndarray, np.ndarray]]
+"""Part id -> its mesh's bounding box (lower, upper corner) [m] in the part's frame."""
 
-def known_grasps(services: SimServices, tool: Tool) -> dict[str, tuple[np.ndarray, ...]]:
+
+def grasps_of(bop: BOP | None, tooling: ToolingDatabase | None, design: Design, tool: Tool) -> dict[str, tuple[np.ndarray, ...]]:
     """Part id -> the grasps (4x4, TCP relative to the part) known for `tool`: the BOP's pick
-    and transfer operations by it, and the tooling database's for its model (built once)."""
-    cache = _GRASPS.setdefault(services, {})
-    if tool.id in cache:
-        return cache[tool.id]
-    ctx = services.ctx
+    and transfer operations by it, and the tooling database's for its model."""
     found: dict[str, list[np.ndarray]] = {}
-    if ctx.bop is not None:
-        for op in ctx.bop.operations:
+    if bop is not None:
+        for op in bop.operations:
             prm = op.parameters
             gripper = op.resources.get("gripper") or prm.get("gripper")
             if op.kind in ("pick", "transfer") and gripper == tool.id and prm.get("part") and "grasp" in prm:
@@ -71,54 +74,75 @@ def known_grasps(services: SimServices, tool: Tool) -> dict[str, tuple[np.ndarra
                     found.setdefault(str(prm["part"]), []).append(Pose.model_validate(prm["grasp"]).matrix())
                 except ValueError:
                     continue  # a malformed grasp is the planner's business; it names no grasp here
-    if ctx.tooling is not None:
+    if tooling is not None:
         model = tool.model.lower()
-        for g in ctx.tooling.grippers:
+        for g in tooling.grippers:
             if g.model.lower() != model:
                 continue
-            for p in ctx.design.parts:
+            for p in design.parts:
                 for pose in g.grasps.get(p.model_name, ()):
                     found.setdefault(p.id, []).append(pose.matrix())
-    cache[tool.id] = {k: tuple(v) for k, v in found.items()}
+    return {k: tuple(v) for k, v in found.items()}
+
+
+def known_grasps(services: SimServices, tool: Tool) -> dict[str, tuple[np.ndarray, ...]]:
+    """`grasps_of` the run's BOP and tooling database for `tool` (built once per run)."""
+    cache = _GRASPS.setdefault(services, {})
+    if tool.id not in cache:
+        ctx = services.ctx
+        cache[tool.id] = grasps_of(ctx.bop, ctx.tooling, ctx.design, tool)
     return cache[tool.id]
+
+
+def grasp_part_at(free: Mapping[str, np.ndarray], grasps: Mapping[str, Sequence[np.ndarray]], bounds: Bounds,
+                  tcp: np.ndarray, tolerance: float) -> str | None:
+    """The part a gripper would grasp with its TCP at `tcp` (4x4, cell frame), among the
+    `free` parts (id -> pose, 4x4) with their known `grasps` (`grasps_of`): the one whose
+    known grasp is within `tolerance` [m] and `GRASP_ANGLE`, the nearest; else, among the
+    parts with no known grasp, the one whose box is nearest within `tolerance`; else None."""
+    best: tuple[float, str] | None = None
+    for pid, pose in free.items():
+        for g in grasps.get(pid, ()):
+            m = pose @ g
+            d = float(np.linalg.norm(m[:3, 3] - tcp[:3, 3]))
+            turn = float(np.arccos(np.clip(np.dot(m[:3, 2], tcp[:3, 2]), -1.0, 1.0)))
+            if d <= tolerance and turn <= GRASP_ANGLE and (best is None or d < best[0]):
+                best = (d, pid)
+    if best is not None:
+        return best[1]
+    near: list[tuple[float, float, str]] = []
+    for pid, pose in free.items():
+        if pid in grasps:
+            continue  # a part with known grasps is grasped at them only
+        lo, hi = bounds(pid)
+        local = np.linalg.inv(pose) @ tcp[:, 3]
+        gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local[:3], local[:3] - hi))))
+        if gap <= tolerance:
+            near.append((gap, float(np.linalg.norm(local[:3] - (lo + hi) / 2)), pid))
+    return min(near)[2] if near else None
+
+
+def released_part(release: Release | None, tool: str, free: Container[str], flange: np.ndarray) -> str | None:
+    """The part of `release` (a robot's last) if the gripper `tool` let it go, it is among the
+    `free` parts and `flange` (4x4, cell frame) is where it was let go; else None."""
+    if release is None or release.gripper != tool or release.part not in free:
+        return None
+    moved = float(np.linalg.norm(flange[:3, 3] - release.flange[:3, 3]))
+    turned = rotation_angle(release.flange[:3, :3].T @ flange[:3, :3])
+    return release.part if moved <= RELEASE_DISTANCE and float(turned) <= RELEASE_ANGLE else None
 
 
 def grasped_at(services: SimServices, tool: Tool, tcp: np.ndarray, t: float) -> str | None:
     """The free part the gripper `tool` would grasp with its TCP at `tcp` (4x4, cell frame)
     at time `t` [s] (see the module docstring), or None."""
-    twin, tol = services.twin, services.options.grasp_tolerance
-    free = [pid for pid, p in twin.parts.items() if p.robot is None]
-    grasps = known_grasps(services, tool)
-    best: tuple[float, str] | None = None
-    for pid in free:
-        pose = twin.part_pose(pid, t).matrix()
-        for g in grasps.get(pid, ()):
-            m = pose @ g
-            d = float(np.linalg.norm(m[:3, 3] - tcp[:3, 3]))
-            turn = float(np.arccos(np.clip(np.dot(m[:3, 2], tcp[:3, 2]), -1.0, 1.0)))
-            if d <= tol and turn <= GRASP_ANGLE and (best is None or d < best[0]):
-                best = (d, pid)
-    if best is not None:
-        return best[1]
-    near: list[tuple[float, float, str]] = []
-    for pid in (q for q in free if q not in grasps):  # a part with known grasps is grasped at them only
-        lo, hi = services.part_mesh(pid).bounds
-        local = np.linalg.inv(twin.part_pose(pid, t).matrix()) @ tcp[:, 3]
-        gap = float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local[:3], local[:3] - hi))))
-        if gap <= tol:
-            near.append((gap, float(np.linalg.norm(local[:3] - (lo + hi) / 2)), pid))
-    return min(near)[2] if near else None
+    twin = services.twin
+    free = {pid: twin.part_pose(pid, t).matrix() for pid, p in twin.parts.items() if p.robot is None}
+    return grasp_part_at(free, known_grasps(services, tool), lambda pid: services.part_mesh(pid).bounds, tcp,
+                         services.options.grasp_tolerance)
 
 
 def released_at(services: SimServices, robot: str, tool: Tool, flange: np.ndarray) -> str | None:
     """The part `robot`'s gripper `tool` released last, if `flange` (4x4, cell frame) is where
     it released it and the part stands free now; else None."""
-    rel = services.twin.released.get(robot)
-    if rel is None or rel.gripper != tool.id:
-        return None
-    p = services.twin.parts.get(rel.part)
-    if p is None or p.robot is not None:
-        return None
-    moved = float(np.linalg.norm(flange[:3, 3] - rel.flange[:3, 3]))
-    turned = rotation_angle(rel.flange[:3, :3].T @ flange[:3, :3])
-    return rel.part if moved <= RELEASE_DISTANCE and float(turned) <= RELEASE_ANGLE else None
+    free = {pid for pid, p in services.twin.parts.items() if p.robot is None}
+    return released_part(services.twin.released.get(robot), tool.id, free, flange)

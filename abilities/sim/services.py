@@ -37,6 +37,7 @@ from abilities.sim.errors import (
     ToolCollision,
 )
 from abilities.sim.frames import FrameServices
+from abilities.sim.grasp_part import grasp_part_at, known_grasps, released_part
 from abilities.sim.insertion import InsertionOptions
 from abilities.sim.motion_check import first_contact
 from abilities.sim.part_check import PartCheckOptions, PartGeometry, held_part_hit
@@ -182,23 +183,22 @@ class SimServices(ToolServices, FrameServices):
             raise SimError("execute_trajectory", f"trajectory must be a non-empty list of 6 joint values [rad], got shape {list(q.shape)}")
         return time_parametrize(robot, JOINT_NAMES, q, self.planner.options.limits, stop_at_waypoints=False)
 
-    def _gap(self, part: str, pose: Pose, point: np.ndarray) -> float:
-        """Distance [m] of `point` (cell frame) from the bounding box of `part` placed at `pose`."""
-        local = pose.inverse().apply(np.asarray([point]))[0]
-        lo, hi = self.part_mesh(part).bounds
-        return float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi))))
-
     def grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:
-        """`state` plus (gripper, part) allowed contacts for every free part whose bounding box
-        (grown by `grasp_tolerance`) holds the start or the target TCP: moving the TCP into a
-        part is grasping it, moving it out is leaving it after a release."""
-        tool = self.ctx.cell.robot(robot).tool
-        if tool is None or self.ctx.cell.tool(tool).kind != "gripper":
+        """`state` plus the (gripper, part) allowed contacts of the twin's tool check
+        (`grasp_part.py`) for a motion of `robot` from its joints in `state` to the TCP
+        `target`, while its gripper holds nothing: the part it released last, if the motion
+        starts where it let it go, and the part whose known grasp `target` is at. Free parts
+        and their poses are `state`'s; no other part near the TCP may touch the gripper."""
+        tid = self.ctx.cell.robot(robot).tool
+        tool = self.ctx.cell.tool(tid) if tid else None
+        if tool is None or tool.kind != "gripper" or any(p.attached_to in (tid, robot) for p in state.parts):
             return state
-        start = np.asarray(self.planner.fk(robot, state.robots[robot]).position)
-        goal = np.asarray(target.position)
-        extra = [(tool, p.id) for p in state.parts if p.attached_to is None and p.id in self.twin.parts
-                 and min(self._gap(p.id, p.pose, start), self._gap(p.id, p.pose, goal)) <= self.options.grasp_tolerance]
+        free = {p.id: p.pose.matrix() for p in state.parts if p.attached_to is None and p.id in self.twin.parts}
+        flange = self.planner.kin[robot].flange(np.asarray(state.robots[robot], dtype=float))
+        ends = {released_part(self.twin.released.get(robot), tool.id, free, flange),
+                grasp_part_at(free, known_grasps(self, tool), lambda pid: self.part_mesh(pid).bounds,
+                              target.matrix(), self.options.grasp_tolerance)}
+        extra = [(tool.id, pid) for pid in sorted(p for p in ends if p is not None)]
         if not extra:
             return state
         return state.model_copy(update={"allowed_contacts": [*state.allowed_contacts, *extra]})

@@ -122,7 +122,7 @@ def _outcome_rows(d: DesignInput, cell: Cell, inputs: Inputs, bundle: Bundle, op
 
     access = FastenerAccess(d.design) if opts.fastener_access else None
     fixtures = FixtureCheck(d.design, cell, FeasibilityOptions()) if opts.fixtures else None
-    reach = Reachability(cell, d.design) if opts.reachability else None
+    reach = Reachability(cell, d.design, tooling=inputs.tooling) if opts.reachability else None
     rows = []
     for s in d.sequences:
         o = evaluate(d.design, s, cell, inputs.tooling, d.recipes, bop_path(bundle), access, fixtures, reach)
