@@ -183,6 +183,12 @@ class SimServices(ToolServices, FrameServices):
             raise SimError("execute_trajectory", f"trajectory must be a non-empty list of 6 joint values [rad], got shape {list(q.shape)}")
         return time_parametrize(robot, JOINT_NAMES, q, self.planner.options.limits, stop_at_waypoints=False)
 
+    def _gap(self, part: str, pose: Pose, point: np.ndarray) -> float:
+        """Distance [m] of `point` (cell frame) from the bounding box of `part` placed at `pose`."""
+        local = pose.inverse().apply(np.asarray([point]))[0]
+        lo, hi = self.part_mesh(part).bounds
+        return float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi))))
+
     def grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:
         """`state` plus the (gripper, part) allowed contacts of the twin's tool check
         (`grasp_part.py`) for a motion of `robot` from its joints in `state` to the TCP

@@ -20,6 +20,7 @@ import pytest
 import trimesh
 from sim_fixtures import CELL, DESIGN, Caller
 
+from abilities.motion_planner import PlanningFailure, StartInCollision
 from abilities.sim.backend import SimBackend, from_files
 from abilities.sim.errors import ToolCollision
 from abilities.sim.fingers import finger_meshes, max_opening
@@ -77,13 +78,15 @@ def _move(call: Caller, tcp: Pose) -> None:
 
 def test_the_retreat_after_a_release_fails_in_a_neighbour_near_the_tcp() -> None:
     """A picked at its grasp and released in jig_a; then B (40 mm cube) set beside A, its face
-    5 mm from A's, 25 mm from the TCP: within `grasp_tolerance` (here 30 mm), so the planner
-    (told so) and the old rule (any free part whose box holds the TCP within it) allowed the
-    fingers into B. The open fingers (pads 43 mm off the TCP) stand in B from the start of
+    5 mm from A's, 25 mm from the TCP: within `grasp_tolerance` (here 30 mm), so the old rule
+    (any free part whose box holds the TCP within it) allowed the fingers into B; the retreat
+    is planned before B is moved there (the planner now refuses it, test below). The open fingers (pads 43 mm off the TCP) stand in B from the start of
     the straight retreat: it fails naming B, the part released being A. (The support settle
-    is off: A released in jig_a would drop 10 mm onto the jig's stand-in box.)"""
+    is off: A released in jig_a would drop 10 mm onto the jig's stand-in box; the robot-robot
+    check, whose world has the planner's grasp contacts, too: the tool check alone.)"""
     backend = from_files(CELL, DESIGN, tooling=CELL.parent / "tooling.json")
-    backend.services.options = replace(backend.services.options, grasp_tolerance=0.030, check_support=False)
+    backend.services.options = replace(backend.services.options, grasp_tolerance=0.030, check_support=False,
+                                       check_motion=False)
     call = Caller(backend)
     call("spawn_part", part="A", jig="jig_a")
     call("spawn_part", part="B", jig="jig_b")
@@ -92,10 +95,11 @@ def test_the_retreat_after_a_release_fails_in_a_neighbour_near_the_tcp() -> None
     _move(call, tcp)
     call("gripper_close", gripper="gripper", part="A")
     call("gripper_open", gripper="gripper", part="A")
+    # planned before B is moved there: the planner, told the twin's rule, refuses it after
+    retreat = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=UP * tcp)
     backend.services.twin.parts["B"].pose = a * Pose.translation(0, 0.040 + 0.005, 0)
     gap = _box_gap(backend, "B", np.asarray(tcp.position))
     assert gap == pytest.approx(0.025, abs=1e-6) and gap <= backend.services.options.grasp_tolerance
-    retreat = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=UP * tcp)
     # ground truth: the open fingers in B at the start, and B's deepest common solid on the way
     b = _placed(backend, "B")
     start = {k: _thickness(m, b) for k, m in _open_fingers(backend, retreat[0]).items()}
@@ -131,8 +135,9 @@ def _released_off_centre(backend: SimBackend, call: Caller) -> Pose:
 def test_the_released_part_is_allowed_on_the_straight_retreat_only() -> None:
     """A released with the open fingers in it (a common solid over 2 mm thick, ground truth): a retreat
     along the TCP x (off the straight line) fails naming A; the straight retreat up passes,
-    A being the part released. The robot-robot check (the planner's world, which allows the
-    gripper in any part near the TCP) and the support settle are off: the tool check alone."""
+    A being the part released. The robot-robot check (the planner's world: the gripper in
+    the part released allowed, the side motion leaving its line too) and the support settle
+    are off: the tool check alone."""
     backend = from_files(CELL, DESIGN, tooling=CELL.parent / "tooling.json")
     backend.services.options = replace(backend.services.options, check_motion=False, check_support=False)
     call = Caller(backend)
@@ -161,7 +166,11 @@ def test_an_approach_off_every_known_grasp_gets_no_allowance() -> None:
     off = a_pose * Pose.translation(0, 0.030, 0) * GRASP
     traj = call("plan_trajectory", state=call("get_cell_state"), robot="ur_right", target=UP * off)
     call("execute_trajectory", robot="ur_right", trajectory=traj)
-    down = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=off)
+    with pytest.raises(PlanningFailure, match=r"gripper-A|A-gripper"):  # the planner: the twin's rule
+        call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=off)
+    told = call("get_cell_state")
+    told["allowed_contacts"].append(["gripper", "A"])  # a caller's state allowing it: the twin still refuses
+    down = call("plan_linear", state=told, robot="ur_right", target=off)
     a = _placed(backend, "A")
     assert max(_thickness(m, a) for m in _open_fingers(backend, down[-1]).values()) > DEEP
     with pytest.raises(ToolCollision, match=r"finger '\w+' of tool 'gripper' on robot 'ur_right' penetrates part 'A'"):
@@ -224,3 +233,56 @@ def test_an_approach_to_a_known_grasp_may_enter_its_part(tmp_path: Path) -> None
     a = _placed(backend, "A")
     assert max(_thickness(m, a) for m in _open_fingers(backend, down[-1]).values()) > DEEP
     call("execute_trajectory", robot="ur_right", trajectory=down)
+
+
+def _a_and_b_beside(backend: SimBackend, call: Caller) -> Pose:
+    """A in jig_a; B (40 mm cube) moved beside A, its face 5 mm from A's, its box 25 mm from
+    A's grasp TCP (inside a 30 mm `grasp_tolerance`): the open fingers at that TCP stand in
+    B (ground truth, manifold3d). Returns the TCP."""
+    backend.services.options = replace(backend.services.options, grasp_tolerance=0.030, check_support=False)
+    call("spawn_part", part="A", jig="jig_a")
+    call("spawn_part", part="B", jig="jig_b")
+    a = backend.part_poses()["A"]
+    backend.services.twin.parts["B"].pose = a * Pose.translation(0, 0.040 + 0.005, 0)
+    tcp = a * GRASP
+    assert _box_gap(backend, "B", np.asarray(tcp.position)) <= backend.services.options.grasp_tolerance
+    q = backend.services.planner.ik("ur_right", tcp)[0]
+    b = _placed(backend, "B")
+    assert max(_thickness(m, b) for m in _open_fingers(backend, q).values()) > DEEP
+    return tcp
+
+
+def test_the_planner_refuses_the_fingers_in_a_neighbour_of_the_grasp() -> None:
+    """The planner's grasp contacts are the tool check's grasp parts (`grasp_part.py`): the
+    straight approach onto A's grasp with B beside (open fingers in B at the end) fails
+    naming the gripper and B; with B back in its jig the same approach plans and runs (the
+    fingers entering the grasped part itself: `test_an_approach_to_a_known_grasp_may_enter_its_part`)."""
+    backend = from_files(CELL, DESIGN, tooling=CELL.parent / "tooling.json")
+    call = Caller(backend)
+    tcp = _a_and_b_beside(backend, call)
+    above = call("plan_trajectory", state=call("get_cell_state"), robot="ur_right", target=UP * tcp)
+    call("execute_trajectory", robot="ur_right", trajectory=above)
+    with pytest.raises(PlanningFailure, match=r"gripper-B|B-gripper"):
+        call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=tcp)
+    backend.services.twin.parts["B"].pose = backend.services.ctx.jig_part_pose("jig_b", "B")
+    down = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=tcp)
+    call("execute_trajectory", robot="ur_right", trajectory=down)
+
+
+def test_the_planner_refuses_the_retreat_with_a_neighbour_in_the_fingers() -> None:
+    """A grasped and released in jig_a with B beside it afterwards (the first test's case):
+    the planner's straight retreat now starts in collision naming the gripper and B (the
+    part released, A, is the only one allowed)."""
+    backend = from_files(CELL, DESIGN, tooling=CELL.parent / "tooling.json")
+    call = Caller(backend)
+    backend.services.options = replace(backend.services.options, grasp_tolerance=0.030, check_support=False)
+    call("spawn_part", part="A", jig="jig_a")
+    call("spawn_part", part="B", jig="jig_b")
+    a = backend.part_poses()["A"]
+    tcp = a * GRASP
+    _move(call, tcp)
+    call("gripper_close", gripper="gripper", part="A")
+    call("gripper_open", gripper="gripper", part="A")
+    backend.services.twin.parts["B"].pose = a * Pose.translation(0, 0.040 + 0.005, 0)
+    with pytest.raises(StartInCollision, match=r"gripper-B|B-gripper"):
+        call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=UP * tcp)
