@@ -16,6 +16,11 @@ release, and no other part. Which part, from the twin's own state [m, rad, cell 
   with no known grasp (no BOP, no tooling entry for them), the one whose bounding box is
   nearest the end TCP, within `grasp_tolerance` (ties: the box centre nearest) - one part,
   never all parts near it; a part with known grasps is grasped only at them.
+
+The decisions themselves (`grasp_part_at`, `released_part`, `grasps_of`) take plain data, so
+the motion planner's allowed contacts (`SimServices.grasp_contacts`, on the planning state)
+and the plan-time reachability walk (`planning/reachability.py`, on its own cell state) use
+the same rule as the tool check.
 """
 
 from __future__ import annotations
