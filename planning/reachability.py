@@ -140,21 +140,17 @@ class _Walk:
     def _grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:
         """`state` plus the twin's grasp-part contacts for a move of `robot` to the TCP `target`
         (`abilities.sim.grasp_part`; `SimServices.grasp_contacts` on the twin's state)."""
-        from abilities.sim.grasp_part import grasp_part_at, grasps_of, released_part
+        from abilities.sim.grasp_part import grasp_contacts, grasps_of
 
         tid = self.cell.robot(robot).tool
         tool = self.cell.tool(tid) if tid else None
-        if tool is None or tool.kind != "gripper" or any(p.attached_to in (tid, robot) for p in state.parts):
+        if tool is None or tool.kind != "gripper":
             return state
         if tool.id not in self._grasps:
             self._grasps[tool.id] = grasps_of(self.bop, self.tooling, self.design, tool)
-        free = {p.id: p.pose.matrix() for p in state.parts if p.attached_to is None}
         flange = self.planner.kin[robot].flange(np.asarray(state.robots[robot], dtype=float))
-        ends = {released_part(self.released.get(robot), tool.id, free, flange),
-                grasp_part_at(free, self._grasps[tool.id], self._bounds.__getitem__, target.matrix(),
-                              self.options.grasp_tolerance)}
-        extra = [(tool.id, pid) for pid in sorted(p for p in ends if p is not None)]
-        return state.model_copy(update={"allowed_contacts": [*state.allowed_contacts, *extra]}) if extra else state
+        return grasp_contacts(state, robot, tool, flange, target.matrix(), self.released.get(robot),
+                              self._grasps[tool.id], self._bounds.__getitem__, self.options.grasp_tolerance)
 
     def _flange(self, robot: str) -> Pose:
         return Pose.from_matrix(self.planner.kin[robot].flange(np.asarray(self.joints[robot], dtype=float)))

@@ -18,9 +18,9 @@ release, and no other part. Which part, from the twin's own state [m, rad, cell 
   never all parts near it; a part with known grasps is grasped only at them.
 
 The decisions themselves (`grasp_part_at`, `released_part`, `grasps_of`) take plain data, so
-the motion planner's allowed contacts (`SimServices.grasp_contacts`, on the planning state)
-and the plan-time reachability walk (`planning/reachability.py`, on its own cell state) use
-the same rule as the tool check.
+the motion planner's allowed contacts (`grasp_contacts`: from `SimServices.grasp_contacts` on
+the planning state, and from the plan-time reachability walk, `planning/reachability.py`, on
+its own cell state) follow the same rule as the tool check.
 """
 
 from __future__ import annotations
@@ -40,6 +40,7 @@ from fcm.pose import Pose
 from fcm.tooling import ToolingDatabase
 
 if TYPE_CHECKING:
+    from abilities.motion_planner import CellState
     from abilities.sim.services import SimServices
 
 GRASP_ANGLE = 0.087
@@ -135,6 +136,24 @@ def released_part(release: Release | None, tool: str, free: Container[str], flan
     moved = float(np.linalg.norm(flange[:3, 3] - release.flange[:3, 3]))
     turned = rotation_angle(release.flange[:3, :3].T @ flange[:3, :3])
     return release.part if moved <= RELEASE_DISTANCE and float(turned) <= RELEASE_ANGLE else None
+
+
+def grasp_contacts(state: CellState, robot: str, tool: Tool | None, flange: np.ndarray, target: np.ndarray,
+                   release: Release | None, grasps: Mapping[str, Sequence[np.ndarray]], bounds: Bounds,
+                   tolerance: float, present: Container[str] | None = None) -> CellState:
+    """The motion planner's `state` plus (gripper, part) allowed contacts for a motion of
+    `robot` from the start `flange` (4x4, cell frame: its joints in `state`) to the TCP
+    `target` (4x4), by the tool check's rule, while `tool` (a gripper) holds nothing: the
+    part of `release` (the robot's last) if the motion starts where it was let go
+    (`released_part`), and the part whose known `grasps` `target` is at (`grasp_part_at`,
+    `tolerance` [m]). The free parts are `state`'s (those in `present`, if given), at its poses."""
+    if tool is None or tool.kind != "gripper" or any(p.attached_to in (tool.id, robot) for p in state.parts):
+        return state
+    free = {p.id: p.pose.matrix() for p in state.parts
+            if p.attached_to is None and (present is None or p.id in present)}
+    ends = {released_part(release, tool.id, free, flange), grasp_part_at(free, grasps, bounds, target, tolerance)}
+    extra = [(tool.id, pid) for pid in sorted(p for p in ends if p is not None)]
+    return state.model_copy(update={"allowed_contacts": [*state.allowed_contacts, *extra]}) if extra else state
 
 
 def grasped_at(services: SimServices, tool: Tool, tcp: np.ndarray, t: float) -> str | None:

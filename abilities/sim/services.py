@@ -37,7 +37,7 @@ from abilities.sim.errors import (
     ToolCollision,
 )
 from abilities.sim.frames import FrameServices
-from abilities.sim.grasp_part import grasp_part_at, known_grasps, released_part
+from abilities.sim.grasp_part import grasp_contacts, known_grasps
 from abilities.sim.insertion import InsertionOptions
 from abilities.sim.motion_check import first_contact
 from abilities.sim.part_check import PartCheckOptions, PartGeometry, held_part_hit
@@ -197,17 +197,12 @@ class SimServices(ToolServices, FrameServices):
         and their poses are `state`'s; no other part near the TCP may touch the gripper."""
         tid = self.ctx.cell.robot(robot).tool
         tool = self.ctx.cell.tool(tid) if tid else None
-        if tool is None or tool.kind != "gripper" or any(p.attached_to in (tid, robot) for p in state.parts):
+        if tool is None or tool.kind != "gripper":
             return state
-        free = {p.id: p.pose.matrix() for p in state.parts if p.attached_to is None and p.id in self.twin.parts}
         flange = self.planner.kin[robot].flange(np.asarray(state.robots[robot], dtype=float))
-        ends = {released_part(self.twin.released.get(robot), tool.id, free, flange),
-                grasp_part_at(free, known_grasps(self, tool), lambda pid: self.part_mesh(pid).bounds,
-                              target.matrix(), self.options.grasp_tolerance)}
-        extra = [(tool.id, pid) for pid in sorted(p for p in ends if p is not None)]
-        if not extra:
-            return state
-        return state.model_copy(update={"allowed_contacts": [*state.allowed_contacts, *extra]})
+        return grasp_contacts(state, robot, tool, flange, target.matrix(), self.twin.released.get(robot),
+                              known_grasps(self, tool), lambda pid: self.part_mesh(pid).bounds,
+                              self.options.grasp_tolerance, self.twin.parts)
 
     def _plan(self, kind: str, args: Mapping[str, Any], t: float) -> Result:
         robot = self.twin.robot_id(args["robot"])
