@@ -37,6 +37,7 @@ from abilities.sim.errors import (
     ToolCollision,
 )
 from abilities.sim.frames import FrameServices
+from abilities.sim.grasp_part import grasp_contacts, known_grasps
 from abilities.sim.insertion import InsertionOptions
 from abilities.sim.motion_check import first_contact
 from abilities.sim.part_check import PartCheckOptions, PartGeometry, held_part_hit
@@ -189,19 +190,19 @@ class SimServices(ToolServices, FrameServices):
         return float(np.linalg.norm(np.maximum(0.0, np.maximum(lo - local, local - hi))))
 
     def grasp_contacts(self, state: CellState, robot: str, target: Pose) -> CellState:
-        """`state` plus (gripper, part) allowed contacts for every free part whose bounding box
-        (grown by `grasp_tolerance`) holds the start or the target TCP: moving the TCP into a
-        part is grasping it, moving it out is leaving it after a release."""
-        tool = self.ctx.cell.robot(robot).tool
-        if tool is None or self.ctx.cell.tool(tool).kind != "gripper":
+        """`state` plus the (gripper, part) allowed contacts of the twin's tool check
+        (`grasp_part.py`) for a motion of `robot` from its joints in `state` to the TCP
+        `target`, while its gripper holds nothing: the part it released last, if the motion
+        starts where it let it go, and the part whose known grasp `target` is at. Free parts
+        and their poses are `state`'s; no other part near the TCP may touch the gripper."""
+        tid = self.ctx.cell.robot(robot).tool
+        tool = self.ctx.cell.tool(tid) if tid else None
+        if tool is None or tool.kind != "gripper":
             return state
-        start = np.asarray(self.planner.fk(robot, state.robots[robot]).position)
-        goal = np.asarray(target.position)
-        extra = [(tool, p.id) for p in state.parts if p.attached_to is None and p.id in self.twin.parts
-                 and min(self._gap(p.id, p.pose, start), self._gap(p.id, p.pose, goal)) <= self.options.grasp_tolerance]
-        if not extra:
-            return state
-        return state.model_copy(update={"allowed_contacts": [*state.allowed_contacts, *extra]})
+        flange = self.planner.kin[robot].flange(np.asarray(state.robots[robot], dtype=float))
+        return grasp_contacts(state, robot, tool, flange, target.matrix(), self.twin.released.get(robot),
+                              known_grasps(self, tool), lambda pid: self.part_mesh(pid).bounds,
+                              self.options.grasp_tolerance, self.twin.parts)
 
     def _plan(self, kind: str, args: Mapping[str, Any], t: float) -> Result:
         robot = self.twin.robot_id(args["robot"])
