@@ -5,6 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import manifold3d as mf
+import numpy as np
+import trimesh
+
 import abilities.sim  # noqa: F401  (sets MUJOCO_GL before mujoco is imported)
 from abilities.sim.backend import SimBackend
 from vm.backend import AbilityCall, Completion
@@ -39,3 +43,16 @@ class Caller:
         if c.error is not None:
             raise c.error
         return c.value
+
+
+def common_thickness(a: trimesh.Trimesh, b: trimesh.Trimesh, none: float = -1.0) -> float:
+    """Thickness [m] of the solid two meshes share (the smallest side of its box, manifold3d:
+    the tests' ground truth, independent of the checks' FCL and sweeps), `none` if none."""
+    def solid(m: trimesh.Trimesh) -> mf.Manifold:
+        return mf.Manifold(mf.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
+                                   tri_verts=np.asarray(m.faces, dtype=np.uint32)))
+    common = solid(a) ^ solid(b)
+    if common.is_empty():
+        return none
+    lo, hi = np.asarray(common.bounding_box()).reshape(2, 3)
+    return float(np.min(hi - lo))

@@ -18,11 +18,10 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
-import manifold3d as mf
 import numpy as np
 import pytest
 import trimesh
-from sim_fixtures import CELL, TOOLING, Caller
+from sim_fixtures import CELL, TOOLING, Caller, common_thickness
 
 from abilities.sim.backend import SimBackend, from_files
 from abilities.sim.errors import ToolCollision
@@ -35,16 +34,6 @@ WIDTH = 0.040
 """B's width across the fingers [m]."""
 
 
-def _thickness(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
-    """Thickness [m] of the solid two meshes share (the smallest side of its box), -1 if none."""
-    def solid(m: trimesh.Trimesh) -> mf.Manifold:
-        return mf.Manifold(mf.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
-                                   tri_verts=np.asarray(m.faces, dtype=np.uint32)))
-    common = solid(a) ^ solid(b)
-    if common.is_empty():
-        return -1.0
-    lo, hi = np.asarray(common.bounding_box()).reshape(2, 3)
-    return float(np.min(hi - lo))
 
 
 def _reach(tcp: np.ndarray) -> float:
@@ -70,7 +59,7 @@ def _truth(backend: SimBackend, target: Pose) -> float:
     flange = target.matrix() @ np.linalg.inv(tcp)
     d = s.ctx.design
     a = part_mesh(d, d.source, d.part("A")).copy().apply_transform(s.ctx.part_assembly_pose("A").matrix())
-    return max(_thickness(m.apply_transform(flange), a) for k, m in finger_meshes(WIDTH, tcp).items() if k in PADS)
+    return max(common_thickness(m.apply_transform(flange), a) for k, m in finger_meshes(WIDTH, tcp).items() if k in PADS)
 
 
 def test_the_same_grasp_fails_at_plan_time_with_the_same_depth(backend: SimBackend) -> None:
@@ -155,7 +144,7 @@ def _peg_truth(backend: SimBackend, target: Pose) -> float:
     flange = target.matrix() @ np.linalg.inv(tcp)
     d = s.ctx.design
     a = part_mesh(d, d.source, d.part("A")).copy().apply_transform(s.ctx.part_assembly_pose("A").matrix())
-    return max(_thickness(m.apply_transform(flange), a) for k, m in finger_meshes(PEG, tcp).items() if k in PADS)
+    return max(common_thickness(m.apply_transform(flange), a) for k, m in finger_meshes(PEG, tcp).items() if k in PADS)
 
 
 def test_a_peg_grasped_near_its_inserted_end_fails_naming_finger_mate_and_depth(tmp_path: Path) -> None:

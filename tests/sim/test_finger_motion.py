@@ -18,11 +18,9 @@ from __future__ import annotations
 
 import math
 
-import manifold3d as mf
 import numpy as np
 import pytest
-import trimesh
-from sim_fixtures import Caller
+from sim_fixtures import Caller, common_thickness
 
 from abilities.sim.backend import SimBackend
 from abilities.sim.errors import ToolCollision
@@ -40,17 +38,6 @@ LIFT = 0.045
 DROP = 0.001
 """B's top below A's centre [m]."""
 
-
-def _thickness(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
-    """Thickness [m] of the solid two meshes share (the smallest side of its box), 0 if none."""
-    def solid(m: trimesh.Trimesh) -> mf.Manifold:
-        return mf.Manifold(mf.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
-                                   tri_verts=np.asarray(m.faces, dtype=np.uint32)))
-    common = solid(a) ^ solid(b)
-    if common.is_empty():
-        return 0.0
-    lo, hi = np.asarray(common.bounding_box()).reshape(2, 3)
-    return float(np.min(hi - lo))
 
 
 def _scene(backend: SimBackend, call: Caller, gap: float) -> None:
@@ -80,7 +67,7 @@ def _scan(backend: SimBackend, link: str, other: str, w0: float, w1: float) -> l
     out = []
     for w in np.linspace(w0, w1, round(abs(w1 - w0) / 2.5e-4) + 1):
         m = finger_meshes(float(w), tool.tcp.matrix())[link].apply_transform(flange)
-        out.append((float(w), _thickness(m, b)))
+        out.append((float(w), common_thickness(m, b, none=0.0)))
     return out
 
 

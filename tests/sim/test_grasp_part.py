@@ -14,11 +14,10 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
-import manifold3d as mf
 import numpy as np
 import pytest
 import trimesh
-from sim_fixtures import CELL, DESIGN, Caller
+from sim_fixtures import CELL, DESIGN, Caller, common_thickness
 
 from abilities.motion_planner import PlanningFailure, StartInCollision
 from abilities.sim.backend import SimBackend, from_files
@@ -37,16 +36,6 @@ UP = Pose.translation(0, 0, 0.06)
 """60 mm straight up (cell z), the pick's approach distance."""
 
 
-def _thickness(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
-    """Thickness [m] of the solid two meshes share (the smallest side of its box), -1 if none."""
-    def solid(m: trimesh.Trimesh) -> mf.Manifold:
-        return mf.Manifold(mf.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
-                                   tri_verts=np.asarray(m.faces, dtype=np.uint32)))
-    common = solid(a) ^ solid(b)
-    if common.is_empty():
-        return -1.0
-    lo, hi = np.asarray(common.bounding_box()).reshape(2, 3)
-    return float(np.min(hi - lo))
 
 
 def _placed(backend: SimBackend, part: str) -> trimesh.Trimesh:
@@ -102,10 +91,10 @@ def test_the_retreat_after_a_release_fails_in_a_neighbour_near_the_tcp() -> None
     assert gap == pytest.approx(0.025, abs=1e-6) and gap <= backend.services.options.grasp_tolerance
     # ground truth: the open fingers in B at the start, and B's deepest common solid on the way
     b = _placed(backend, "B")
-    start = {k: _thickness(m, b) for k, m in _open_fingers(backend, retreat[0]).items()}
+    start = {k: common_thickness(m, b) for k, m in _open_fingers(backend, retreat[0]).items()}
     links = {k for k, d in start.items() if d > DEEP}
     assert links, "the case must put the open fingers into B"
-    deepest = max(_thickness(m, b) for q in retreat[::5] for m in _open_fingers(backend, q).values())
+    deepest = max(common_thickness(m, b) for q in retreat[::5] for m in _open_fingers(backend, q).values())
     with pytest.raises(ToolCollision, match=r"finger '\w+' of tool 'gripper' on robot 'ur_right' penetrates part 'B' "
                                             r"by \d+\.\d mm 0\.000 s into its trajectory") as err:
         call("execute_trajectory", robot="ur_right", trajectory=retreat)
@@ -148,7 +137,7 @@ def test_the_released_part_is_allowed_on_the_straight_retreat_only() -> None:
     tcp = _released_off_centre(backend, call)
     a = _placed(backend, "A")
     q0 = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=UP * tcp)
-    assert max(_thickness(m, a) for m in _open_fingers(backend, q0[0]).values()) > DEEP
+    assert max(common_thickness(m, a) for m in _open_fingers(backend, q0[0]).values()) > DEEP
     side = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=tcp * Pose.translation(0.03, 0, 0))
     with pytest.raises(ToolCollision, match=r"penetrates part 'A'") as err:
         call("execute_trajectory", robot="ur_right", trajectory=side)
@@ -176,7 +165,7 @@ def test_an_approach_off_every_known_grasp_gets_no_allowance() -> None:
     told["allowed_contacts"].append(["gripper", "A"])  # a caller's state allowing it: the twin still refuses
     down = call("plan_linear", state=told, robot="ur_right", target=off)
     a = _placed(backend, "A")
-    assert max(_thickness(m, a) for m in _open_fingers(backend, down[-1]).values()) > DEEP
+    assert max(common_thickness(m, a) for m in _open_fingers(backend, down[-1]).values()) > DEEP
     with pytest.raises(ToolCollision, match=r"finger '\w+' of tool 'gripper' on robot 'ur_right' penetrates part 'A'"):
         call("execute_trajectory", robot="ur_right", trajectory=down)
 
@@ -235,7 +224,7 @@ def test_an_approach_to_a_known_grasp_may_enter_its_part(tmp_path: Path) -> None
     call("execute_trajectory", robot="ur_right", trajectory=traj)
     down = call("plan_linear", state=call("get_cell_state"), robot="ur_right", target=off)
     a = _placed(backend, "A")
-    assert max(_thickness(m, a) for m in _open_fingers(backend, down[-1]).values()) > DEEP
+    assert max(common_thickness(m, a) for m in _open_fingers(backend, down[-1]).values()) > DEEP
     call("execute_trajectory", robot="ur_right", trajectory=down)
 
 
@@ -252,7 +241,7 @@ def _a_and_b_beside(backend: SimBackend, call: Caller) -> Pose:
     assert _box_gap(backend, "B", np.asarray(tcp.position)) <= backend.services.options.grasp_tolerance
     q = backend.services.planner.ik("ur_right", tcp)[0]
     b = _placed(backend, "B")
-    assert max(_thickness(m, b) for m in _open_fingers(backend, q).values()) > DEEP
+    assert max(common_thickness(m, b) for m in _open_fingers(backend, q).values()) > DEEP
     return tcp
 
 

@@ -11,11 +11,10 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-import manifold3d as mf
 import numpy as np
 import pytest
 import trimesh
-from sim_fixtures import CELL, DESIGN, TOOLING, Caller
+from sim_fixtures import CELL, DESIGN, TOOLING, Caller, common_thickness
 
 from abilities.sim.backend import SimBackend, from_files
 from abilities.sim.errors import MotionCollision, PartCollision, ToolCollision
@@ -28,16 +27,6 @@ GRASP = Pose.from_xyz_rpy(0, 0, 0.005, math.pi, 0, 0)
 """The tooling's grasp of A: TCP 5 mm above the part origin, +z down, fingers along y."""
 
 
-def _thickness(a: trimesh.Trimesh, b: trimesh.Trimesh) -> float:
-    """Thickness [m] of the solid two meshes share (the smallest side of its box), -1 if none."""
-    def solid(m: trimesh.Trimesh) -> mf.Manifold:
-        return mf.Manifold(mf.Mesh(vert_properties=np.asarray(m.vertices, dtype=np.float32),
-                                   tri_verts=np.asarray(m.faces, dtype=np.uint32)))
-    common = solid(a) ^ solid(b)
-    if common.is_empty():
-        return -1.0
-    lo, hi = np.asarray(common.bounding_box()).reshape(2, 3)
-    return float(np.min(hi - lo))
 
 
 DEEP = 4 * PartCheckOptions().deviation
@@ -84,10 +73,10 @@ def test_open_fingers_sweeping_through_a_neighbour_fail_naming_it(backend: SimBa
     b = _placed(backend, "B", backend.part_poses()["B"])
     assert not b.contains([tcp.position])[0]
     # ground truth, every 5th sample: the last with every finger out of B, the first with one deep in it
-    depth = [max(_thickness(m, b) for m in _open_fingers(backend, approach[i]).values()) for i in range(0, len(approach), 5)]
+    depth = [max(common_thickness(m, b) for m in _open_fingers(backend, approach[i]).values()) for i in range(0, len(approach), 5)]
     deep = next(k for k, d in enumerate(depth) if d > DEEP)
     free = max(k for k in range(deep) if depth[k] < 0)
-    links = {k for k, m in _open_fingers(backend, approach[5 * deep]).items() if _thickness(m, b) > 0}
+    links = {k for k, m in _open_fingers(backend, approach[5 * deep]).items() if common_thickness(m, b) > 0}
     with pytest.raises(ToolCollision, match=r"finger '\w+' of tool 'gripper' on robot 'ur_right' penetrates part 'B' "
                                             r"by \d+\.\d mm \d\.\d+ s into its trajectory") as err:
         call("execute_trajectory", robot="ur_right", trajectory=approach)
@@ -112,7 +101,7 @@ def test_a_neighbour_clear_of_the_open_fingers_passes(backend: SimBackend, call:
     """B 60 mm beside A (its face 80 mm from the TCP, beyond the open fingers' 74 mm): free."""
     approach, _ = _approach(backend, call, 0.060)
     b = _placed(backend, "B", backend.part_poses()["B"])
-    assert all(_thickness(m, b) < 0 for i in range(0, len(approach), 20) for m in _open_fingers(backend, approach[i]).values())
+    assert all(common_thickness(m, b) < 0 for i in range(0, len(approach), 20) for m in _open_fingers(backend, approach[i]).values())
     call("execute_trajectory", robot="ur_right", trajectory=approach)
     call("gripper_close", gripper="gripper", part="A")
     assert backend.services.twin.parts["A"].robot == "ur_right"
@@ -150,15 +139,15 @@ def test_held_parts_crossing_in_parallel_fail_naming_both() -> None:
 
     # ground truth: the meshes of A and B along both motions, from the same start time
     ts = np.linspace(0.0, max(float(t_left.times[-1]), float(t_right.times[-1])), 200)
-    depth = [_thickness(_placed(backend, "A", pose_at(t_right, "ur_right", "A", t)),
+    depth = [common_thickness(_placed(backend, "A", pose_at(t_right, "ur_right", "A", t)),
                         _placed(backend, "B", pose_at(t_left, "ur_left", "B", t))) for t in ts]
     deep = next(k for k, d in enumerate(depth) if d > DEEP)
     free = max(k for k in range(deep) if depth[k] < 0)
     assert free > 0, "the case must make A and B meet on the way, not at the start"
     # and neither path meets the other part standing at the other robot's start
     a0, b0 = pose_at(t_right, "ur_right", "A", 0.0), pose_at(t_left, "ur_left", "B", 0.0)
-    assert all(_thickness(_placed(backend, "A", pose_at(t_right, "ur_right", "A", t)), _placed(backend, "B", b0)) < 0 for t in ts)
-    assert all(_thickness(_placed(backend, "B", pose_at(t_left, "ur_left", "B", t)), _placed(backend, "A", a0)) < 0 for t in ts)
+    assert all(common_thickness(_placed(backend, "A", pose_at(t_right, "ur_right", "A", t)), _placed(backend, "B", b0)) < 0 for t in ts)
+    assert all(common_thickness(_placed(backend, "B", pose_at(t_left, "ur_left", "B", t)), _placed(backend, "A", a0)) < 0 for t in ts)
     ids = [call.start("execute_trajectory", branch="right", robot="ur_right", trajectory=right),
            call.start("execute_trajectory", branch="left", robot="ur_left", trajectory=left)]
     done = {c.call_id: c for c in (call.wait(), call.wait())}
@@ -221,7 +210,7 @@ def test_the_screwdriver_lowered_beside_a_part_fails_naming_it() -> None:
         c = trimesh.creation.cylinder(radius=SCREWDRIVER_RADIUS, height=length, sections=64)
         return c.apply_translation((0, 0, length / 2)).apply_transform(kin.flange(np.asarray(q)))
 
-    depth = [_thickness(cylinder(q), b) for q in down[::5]]
+    depth = [common_thickness(cylinder(q), b) for q in down[::5]]
     deep = next(k for k, d in enumerate(depth) if d > DEEP)
     free = max(k for k in range(deep) if depth[k] < 0)
     assert max(depth) == pytest.approx(0.015, abs=1e-3)  # the cylinder's 30 mm radius less the 15 mm
