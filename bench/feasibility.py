@@ -30,7 +30,6 @@ import argparse
 import dataclasses
 import json
 import math
-import resource
 import subprocess
 import sys
 import tempfile
@@ -103,7 +102,8 @@ def grid(folder: Path, timeout: float, n: int = 4) -> dict[str, Any]:
     code = ("import resource, sys, time; from planning.cli import main; t = time.perf_counter(); "
             f"rc = main(['sequences', {str(path)!r}, '--json', '--limit', '1']); "
             "u = resource.getrusage(resource.RUSAGE_SELF); "
-            "print('BENCH', rc, time.perf_counter() - t, u.ru_maxrss, u.ru_utime + u.ru_stime, file=sys.stderr)")
+            "hwm = [int(ln.split()[1]) for ln in open('/proc/self/status') if ln.startswith('VmHWM:')]; "
+            "print('BENCH', rc, time.perf_counter() - t, (hwm or [u.ru_maxrss])[0], u.ru_utime + u.ru_stime, file=sys.stderr)")
     t = time.perf_counter()
     try:
         proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=timeout,
@@ -116,9 +116,11 @@ def grid(folder: Path, timeout: float, n: int = 4) -> dict[str, Any]:
         return {"error": proc.stderr.strip()[-300:], "seconds": round(wall, 2), "peak_mb": None}
     _, rc, secs, rss, cpu = line[-1].split()
     out = json.loads(proc.stdout) if proc.stdout.strip() else {}
-    child_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    # The child's own high-water mark (VmHWM, its address space since exec). Not ru_maxrss of
+    # RUSAGE_CHILDREN: Linux counts there the bench's own memory copied at the fork (measured:
+    # 476 MB after the corpus against 222 MB for the grid's process itself).
     return {"rc": int(rc), "seconds": round(float(secs), 2), "cpu_s": round(float(cpu), 2), "wall_s": round(wall, 2),
-            "peak_mb": round(max(int(rss) / 1024, child_mb), 1), "count": out.get("count"),
+            "peak_mb": round(int(rss) / 1024, 1), "count": out.get("count"),
             "feasible_count": out.get("feasible_count")}
 
 
