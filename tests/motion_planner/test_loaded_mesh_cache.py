@@ -27,21 +27,13 @@ def _entries(root: Path) -> list[Path]:
     return sorted((root / "auto-assembly" / "loaded-meshes").glob("*.npz"))
 
 
-@pytest.fixture
-def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    root = tmp_path / "cache"
-    monkeypatch.setenv("XDG_CACHE_HOME", str(root))
-    monkeypatch.delenv("AUTO_ASSEMBLY_MESH_CACHE", raising=False)
-    return root
-
-
 @pytest.mark.parametrize("path", [UR5E / "upperarm.obj", UR5E / "wrist3.obj", ROBOTIQ / "robotiq_arg2f_base_link.obj", STL])
-def test_cached_triangles_equal_the_loaded_ones(path: Path, cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_cached_triangles_equal_the_loaded_ones(path: Path, cache_home: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     scale = (0.001, 0.001, 0.001) if path.suffix == ".stl" else (1.0, 1.0, 1.0)
     truth = trimesh.load(str(path), force="mesh")  # independent of the cache
     truth.apply_scale(scale)
     first = _load(path, scale)  # loaded by trimesh, and written
-    assert len(_entries(cache)) == 1
+    assert len(_entries(cache_home)) == 1
 
     def no_loading(*_a: object, **_k: object) -> None:
         raise AssertionError("trimesh.load called: the entry was not used")
@@ -53,7 +45,7 @@ def test_cached_triangles_equal_the_loaded_ones(path: Path, cache: Path, monkeyp
         assert m.vertices.dtype == truth.vertices.dtype and m.faces.dtype == truth.faces.dtype
 
 
-def test_changed_files_are_loaded_again(tmp_path: Path, cache: Path) -> None:
+def test_changed_files_are_loaded_again(tmp_path: Path, cache_home: Path) -> None:
     folder = tmp_path / "mesh"
     folder.mkdir()
     obj = folder / "wrist3.obj"
@@ -65,24 +57,24 @@ def test_changed_files_are_loaded_again(tmp_path: Path, cache: Path) -> None:
     lines[k] = "v 0.5 0.5 0.5"  # one vertex moved
     obj.write_text("\n".join(lines) + "\n")
     after = _load(obj)
-    assert len(_entries(cache)) == 2
+    assert len(_entries(cache_home)) == 2
     assert np.isclose(after.vertices, 0.5).all(axis=1).any() and not np.isclose(before.vertices, 0.5).all(axis=1).any()
     (folder / "wrist3.mtl").write_text("newmtl None\nKd 0.1 0.2 0.3\n")  # its material file changed
     _load(obj)
-    assert len(_entries(cache)) == 3
+    assert len(_entries(cache_home)) == 3
 
 
-def test_an_unreadable_entry_is_loaded_again(cache: Path) -> None:
+def test_an_unreadable_entry_is_loaded_again(cache_home: Path) -> None:
     path = UR5E / "wrist3.obj"
     good = _load(path)
-    [entry] = _entries(cache)
+    [entry] = _entries(cache_home)
     entry.write_bytes(b"not an npz file")
     again = _load(path)
     assert np.array_equal(again.vertices, good.vertices) and np.array_equal(again.faces, good.faces)
     assert entry.read_bytes()[:2] == b"PK"  # written again
 
 
-def test_cache_switched_off(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_cache_switched_off(cache_home: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("AUTO_ASSEMBLY_MESH_CACHE", "0")
     _load(UR5E / "wrist3.obj")
-    assert _entries(cache) == []
+    assert _entries(cache_home) == []

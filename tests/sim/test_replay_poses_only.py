@@ -27,15 +27,7 @@ OPTIONS = ["--backend", "sim", "--backend-option", f"cell={CELL}", "--backend-op
            f"design={EXAMPLE / 'design_v2.json'}", "--backend-option", f"tooling={TOOLING}"]
 
 
-@pytest.fixture
-def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    root = tmp_path / "cache"
-    monkeypatch.setenv("XDG_CACHE_HOME", str(root))
-    monkeypatch.delenv("AUTO_ASSEMBLY_MESH_CACHE", raising=False)
-    return root
-
-
-def test_poses_only_scene_has_the_full_scenes_poses(cache: Path) -> None:
+def test_poses_only_scene_has_the_full_scenes_poses(cache_home: Path) -> None:
     cell, design = load_cell(CELL), load_design(EXAMPLE / "design_v2.json")
     full, light = build_scene(cell, design), build_scene(cell, design, poses_only=True)
     names = [full.model.body(i).name for i in range(full.model.nbody)]
@@ -61,12 +53,12 @@ def _replay(tmp_path: Path, name: str) -> bytes:
     return report.with_name(json.loads(report.read_text())["replay"]).read_bytes()
 
 
-def test_replay_file_equals_the_full_scenes(tmp_path: Path, cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_replay_file_equals_the_full_scenes(tmp_path: Path, cache_home: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("AUTO_ASSEMBLY_MESH_CACHE", "0")
     truth = _replay(tmp_path, "no-cache")  # sampled on the full scene, as before the cache
     monkeypatch.delenv("AUTO_ASSEMBLY_MESH_CACHE")
     assert _replay(tmp_path, "cold") == truth  # layout from the full scene, poses from the light one
-    [layout] = (cache / "auto-assembly" / "replay-layouts").glob("*.json")
+    [layout] = (cache_home / "auto-assembly" / "replay-layouts").glob("*.json")
     with monkeypatch.context() as m:
         def no_layout(*_a: object, **_k: object) -> None:
             raise AssertionError("layout computed: the cache entry was not used")
@@ -78,7 +70,7 @@ def test_replay_file_equals_the_full_scenes(tmp_path: Path, cache: Path, monkeyp
     assert set(json.loads(layout.read_text())) >= {"meshes", "geoms", "bodies", "camera", "body_ids", "moving_ids"}
 
 
-def test_a_changed_mesh_gets_its_own_layout(tmp_path: Path, cache: Path) -> None:
+def test_a_changed_mesh_gets_its_own_layout(tmp_path: Path, cache_home: Path) -> None:
     def layout(folder: Path) -> dict[str, object]:
         cell, design = load_cell(folder / "cell.json"), load_design(folder / "design_v2.json")
         light = build_scene(cell, design, poses_only=True)
@@ -97,5 +89,5 @@ def test_a_changed_mesh_gets_its_own_layout(tmp_path: Path, cache: Path) -> None
     mesh.apply_scale(1.25)
     mesh.export((folder / part.mesh).resolve())
     after = layout(folder)
-    assert len(list((cache / "auto-assembly" / "replay-layouts").glob("*.json"))) == 2
+    assert len(list((cache_home / "auto-assembly" / "replay-layouts").glob("*.json"))) == 2
     np.testing.assert_allclose(extent(after, part.id), 1.25 * extent(before, part.id), rtol=1e-5)

@@ -44,22 +44,14 @@ def _scene(folder: Path) -> CellScene:
     return build_scene(load_cell(folder / "cell.json"), load_design(folder / "design_v2.json"))
 
 
-@pytest.fixture
-def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    root = tmp_path / "cache"
-    monkeypatch.setenv("XDG_CACHE_HOME", str(root))
-    monkeypatch.delenv("AUTO_ASSEMBLY_MESH_CACHE", raising=False)
-    return root
-
-
-def test_cached_model_equals_the_compiled_one(tmp_path: Path, cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_cached_model_equals_the_compiled_one(tmp_path: Path, cache_home: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     folder = _example(tmp_path)
     monkeypatch.setenv("AUTO_ASSEMBLY_MESH_CACHE", "0")
     compiled = _scene(folder)  # the ground truth: compiled, no cache
-    assert compiled.spec is not None and _entries(cache) == []
+    assert compiled.spec is not None and _entries(cache_home) == []
     monkeypatch.delenv("AUTO_ASSEMBLY_MESH_CACHE")
     first = _scene(folder)  # compiled, and written
-    assert first.spec is not None and len(_entries(cache)) == 1
+    assert first.spec is not None and len(_entries(cache_home)) == 1
     second = _scene(folder)  # from the cache
     assert second.spec is None
     assert _bytes(second.model) == _bytes(compiled.model) == _bytes(first.model)  # the whole model, byte for byte
@@ -77,7 +69,7 @@ def test_cached_model_equals_the_compiled_one(tmp_path: Path, cache: Path, monke
     np.testing.assert_array_equal(compiled.data.xquat, second.data.xquat)
 
 
-def test_a_changed_mesh_is_compiled_again(tmp_path: Path, cache: Path) -> None:
+def test_a_changed_mesh_is_compiled_again(tmp_path: Path, cache_home: Path) -> None:
     folder = _example(tmp_path)
     before = _scene(folder)
     design = load_design(folder / "design_v2.json")
@@ -88,7 +80,7 @@ def test_a_changed_mesh_is_compiled_again(tmp_path: Path, cache: Path) -> None:
     mesh.export(path)
     after = _scene(folder)
     assert after.spec is not None  # not served from the cache
-    assert len(_entries(cache)) == 2
+    assert len(_entries(cache_home)) == 2
     k = after.model.geom_dataid[after.model.geom(f"part/{part.id}").id]
     m = after.model
     verts = m.mesh_vert[m.mesh_vertadr[k]:m.mesh_vertadr[k] + m.mesh_vertnum[k]]
@@ -99,10 +91,10 @@ def test_a_changed_mesh_is_compiled_again(tmp_path: Path, cache: Path) -> None:
     np.testing.assert_allclose(extent_new, 1.25 * extent_old, rtol=1e-5)
 
 
-def test_a_corrupt_entry_is_compiled_again(tmp_path: Path, cache: Path, capfd: pytest.CaptureFixture[str]) -> None:
+def test_a_corrupt_entry_is_compiled_again(tmp_path: Path, cache_home: Path, capfd: pytest.CaptureFixture[str]) -> None:
     folder = _example(tmp_path)
     good = _bytes(_scene(folder).model)
-    [entry] = _entries(cache)
+    [entry] = _entries(cache_home)
     written = entry.read_bytes()
     for broken in (entry.read_bytes()[: len(good) // 2], b"not a model", b""):
         entry.write_bytes(broken)
@@ -114,17 +106,17 @@ def test_a_corrupt_entry_is_compiled_again(tmp_path: Path, cache: Path, capfd: p
     assert _scene(folder).spec is None
 
 
-def test_a_copy_of_the_inputs_shares_the_entry(tmp_path: Path, cache: Path) -> None:
+def test_a_copy_of_the_inputs_shares_the_entry(tmp_path: Path, cache_home: Path) -> None:
     assert _scene(_example(tmp_path)).spec is not None
     moved = _example(tmp_path / "elsewhere")  # the same files in another folder
-    assert _scene(moved).spec is None and len(_entries(cache)) == 1
+    assert _scene(moved).spec is None and len(_entries(cache_home)) == 1
 
 
-def test_cache_switched_off(tmp_path: Path, cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_cache_switched_off(tmp_path: Path, cache_home: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("AUTO_ASSEMBLY_MESH_CACHE", "0")
     folder = _example(tmp_path)
     assert _scene(folder).spec is not None and _scene(folder).spec is not None
-    assert _entries(cache) == []
+    assert _entries(cache_home) == []
 
 
 BUILD = """
@@ -139,15 +131,15 @@ print(s.model.nmesh, s.model.ngeom)
 """
 
 
-def test_two_processes_fill_the_cache_at_once(tmp_path: Path, cache: Path) -> None:
+def test_two_processes_fill_the_cache_at_once(tmp_path: Path, cache_home: Path) -> None:
     folder = _example(tmp_path)
-    env = {**os.environ, "XDG_CACHE_HOME": str(cache), "PYTHONPATH": str(ROOT)}
+    env = {**os.environ, "XDG_CACHE_HOME": str(cache_home), "PYTHONPATH": str(ROOT)}
     procs = [subprocess.Popen([sys.executable, "-c", BUILD, str(folder)], env=env, cwd=ROOT,
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for _ in range(2)]
     outs = [p.communicate(timeout=600) for p in procs]
     assert [p.returncode for p in procs] == [0, 0], [o[1] for o in outs]
     assert outs[0][0] == outs[1][0] and outs[0][0].strip()
-    [entry] = _entries(cache)
+    [entry] = _entries(cache_home)
     assert not [p for p in entry.parent.iterdir() if p.suffix != ".mjb"]  # no temporary file left
     loaded = _scene(folder)
     assert loaded.spec is None and f"{loaded.model.nmesh} {loaded.model.ngeom}" == outs[0][0].strip()
