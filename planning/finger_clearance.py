@@ -22,9 +22,9 @@ gripper nothing is checked. Lengths [m], poses 4 x 4 in one frame (cell or assem
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, partial
 from pathlib import Path
 
 import numpy as np
@@ -101,6 +101,16 @@ class FingerClearance:
             self._bvh[part] = fcl_model(shrink(self.local[part], self.tolerance))
         return self._bvh[part]
 
+    def _object(self, part: str, pose: np.ndarray) -> object:
+        """`part`'s shrunk BVH as an FCL object at `pose` (4x4)."""
+        import fcl
+
+        return fcl.CollisionObject(self._model(part), fcl.Transform(pose[:3, :3], pose[:3, 3]))
+
+    def _placed(self, part: str, pose: np.ndarray) -> trimesh.Trimesh:
+        """`part`'s prepared (unshrunk) mesh placed at `pose` (4x4), for the depth."""
+        return self.local[part].copy().apply_transform(pose)
+
     def width(self, part: str, part_pose: np.ndarray, tcp: np.ndarray) -> float | None:
         """The closing width [m] on `part` at `part_pose` with the TCP at `tcp` (the twin's
         `closing_width`), or None when the fingers' line misses it."""
@@ -130,41 +140,36 @@ class FingerClearance:
         objects = finger_objects(w, tcp, flange)
         bounds = {k: _box(link_mesh(k), flange @ m) for k, m in finger_poses(w, tcp).items()}
         posed: dict[str, trimesh.Trimesh] = {}
-
-        def depth(link: str, other: trimesh.Trimesh, fallback: float) -> float:
-            if not exact:
-                return fallback
-            if not posed:
-                posed.update({k: m.apply_transform(flange) for k, m in finger_meshes(w, tcp).items()})
-            return overlap_depth(posed[link], other, fallback)
-
         req = fcl.CollisionRequest(num_max_contacts=16, enable_contact=True)
-        out = []
-        for pid, pose in parts.items():
-            lo, hi = _box(self.local[pid], pose)
+        out: list[FingerClash] = []
+
+        def test(name: str, lo: np.ndarray, hi: np.ndarray, body: Callable[[], object],
+                 solid: Callable[[], trimesh.Trimesh]) -> None:
+            """Each link whose box meets (lo, hi) against `body()` (the FCL object, made on first
+            need), a hit's depth from `solid()` (the obstacle's unshrunk mesh, placed)."""
             obj = None
             for link, fo in objects.items():
                 flo, fhi = bounds[link]
                 if np.any(flo > hi) or np.any(lo > fhi):
                     continue
-                obj = obj or fcl.CollisionObject(self._model(pid), fcl.Transform(pose[:3, :3], pose[:3, 3]))
+                obj = obj or body()
                 res = fcl.CollisionResult()
-                if fcl.collide(fo, obj, req, res):
-                    fallback = max((c.penetration_depth for c in res.contacts), default=0.0)
-                    placed = self.local[pid].copy().apply_transform(pose) if exact else self.local[pid]
-                    out.append(FingerClash(link, pid, depth(link, placed, fallback), float(width)))
+                if not fcl.collide(fo, obj, req, res):
+                    continue
+                d = max((c.penetration_depth for c in res.contacts), default=0.0)
+                if exact:
+                    if not posed:
+                        posed.update({k: m.apply_transform(flange) for k, m in finger_meshes(w, tcp).items()})
+                    d = overlap_depth(posed[link], solid(), d)
+                out.append(FingerClash(link, name, d, float(width)))
+
+        for pid, pose in parts.items():
+            test(pid, *_box(self.local[pid], pose), partial(self._object, pid, pose), partial(self._placed, pid, pose))
         for name, (extents, pose) in (boxes or {}).items():
             box = trimesh.creation.box(extents=extents).apply_transform(pose)
-            bo = fcl.CollisionObject(fcl.Box(*[float(e) for e in extents]), fcl.Transform(pose[:3, :3], pose[:3, 3]))
             lo, hi = box.bounds
-            for link, fo in objects.items():
-                flo, fhi = bounds[link]
-                if np.any(flo > hi) or np.any(lo > fhi):
-                    continue
-                res = fcl.CollisionResult()
-                if fcl.collide(fo, bo, req, res):
-                    fallback = max((c.penetration_depth for c in res.contacts), default=0.0)
-                    out.append(FingerClash(link, name, depth(link, box, fallback), float(width)))
+            test(name, lo, hi, partial(fcl.CollisionObject, fcl.Box(*[float(e) for e in extents]),
+                                            fcl.Transform(pose[:3, :3], pose[:3, 3])), box.copy)
         return sorted(out, key=lambda c: -c.depth)
 
 
@@ -173,8 +178,10 @@ def _named(other: str) -> str:
 
 
 def _box(mesh: trimesh.Trimesh, pose: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    pts = trimesh.bounds.corners(mesh.bounds) @ pose[:3, :3].T + pose[:3, 3]
-    return pts.min(axis=0), pts.max(axis=0)
+    """The axis-aligned box (lo, hi [m]) of `mesh`'s box moved by `pose` (4x4)."""
+    from abilities.sim.part_check import world_box
+
+    return world_box(trimesh.bounds.corners(mesh.bounds), pose)
 
 
 _SHARED: dict[int, tuple[Design, FingerClearance]] = {}

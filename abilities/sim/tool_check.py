@@ -61,6 +61,7 @@ from abilities.sim.part_check import (
     world_box,
 )
 from fcm.cell import Cell, Tool
+from planning import finger_clearance
 from planning.sweep import overlap_depth
 
 if TYPE_CHECKING:
@@ -106,9 +107,9 @@ class _Link:
 
 
 def is_2f85(tool: Tool) -> bool:
-    """Whether `tool` is drawn and checked as a Robotiq 2F-85 (no own mesh, model 2F/Robotiq)."""
-    model = tool.model.lower().replace("-", "_")
-    return tool.kind == "gripper" and not tool.mesh and ("2f" in model or "robotiq" in model)
+    """Whether `tool` is drawn and checked as a Robotiq 2F-85 (`planning.finger_clearance.is_2f85`:
+    no own mesh, model 2F/Robotiq; the plan-time finger test's rule)."""
+    return finger_clearance.is_2f85(tool.model, tool.kind, tool.mesh)
 
 
 @lru_cache(maxsize=16)

@@ -19,6 +19,7 @@ from abilities.sim.grasp_check import closing_width, stroke
 from abilities.sim.grasp_part import Release
 from abilities.sim.scene import screw_size
 from abilities.sim.settle import release_check
+from abilities.sim.tool_check import is_2f85
 from abilities.sim.twin import PartInstance, TwinState
 from fcm.cell import Tool
 from fcm.pose import Pose
@@ -74,7 +75,7 @@ class ToolServices:
             if limit is not None and width > limit:
                 raise SimError("gripper_close", f"part '{p.id}' is {width * 1000:.1f} mm wide between the fingers of "
                                f"'{tool.id}' (TCP y), more than its {limit * 1000:g} mm stroke")
-            if self.options.check_fingers and _is_2f85(tool):
+            if self.options.check_fingers and is_2f85(tool):
                 self._check_fingers(tool, robot, p.id, width, t)
                 self._sweep_fingers("gripper_close", tool, robot, p.id, max_opening(), width, t)
             self.twin.finger_width[tool.id] = width
@@ -115,7 +116,7 @@ class ToolServices:
             raise SimError("gripper_open", f"gripper '{tool.id}' does not hold part '{p.id}' "
                            f"(it holds: {', '.join(self.twin.held_by(tool.id)) or 'nothing'})")
         width = self.twin.finger_width.get(tool.id)
-        if self.options.check_fingers and _is_2f85(tool) and width is not None:
+        if self.options.check_fingers and is_2f85(tool) and width is not None:
             self._sweep_fingers("gripper_open", tool, robot, p.id, width, max_opening(), t)
         self.twin.detach(p.id, t)
         self.twin.released[robot] = Release(tool.id, p.id, self.twin.flange(robot, t).matrix())
@@ -185,9 +186,3 @@ class ToolServices:
         del self.twin.screw_on_bit[tool.id]
         self.twin.screws[f.id] = hole
         return None, self._nominal("screwdriver_drive")
-
-
-def _is_2f85(tool: Tool) -> bool:
-    """Whether `tool` is drawn and checked as a Robotiq 2F-85 (no own mesh, model 2F/Robotiq)."""
-    model = tool.model.lower().replace("-", "_")
-    return tool.kind == "gripper" and not tool.mesh and ("2f" in model or "robotiq" in model)
