@@ -70,6 +70,12 @@ the jig pose, its top face at the pose. The motion planner, the twin and the fix
 of planning all use it."""
 
 
+def jig_box_centre(jig_pose: Pose, box: tuple[float, float, float] = JIG_STAND_IN) -> Pose:
+    """The centre of a jig's stand-in box of size `box` (x, y, z [m]) for the jig at
+    `jig_pose`: under the pose, its top face at it."""
+    return jig_pose * Pose.translation(0.0, 0.0, -box[2] / 2)
+
+
 class CellJig(FCMModel):
     """A jig instance on the table. `role` is 'input' (parts are unloaded into it) or
     'assembly' (the assembly is built on it)."""

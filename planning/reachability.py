@@ -42,7 +42,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fcm.bop import BOP, Operation
-from fcm.cell import Cell, Tool
+from fcm.cell import Cell, Tool, jig_box_centre
 from fcm.design import Design
 from fcm.mesh import mesh_path, part_mesh
 from fcm.pose import Pose
@@ -209,10 +209,8 @@ class _Walk:
         if tool is None or width is None:
             return  # not a 2F-85, or the fingers' line misses the part (the twin's grasp check says so)
         present = {k: p.pose.matrix() for k, p in self.parts.items() if k not in self.offset}
-        jb = np.asarray(self.planner.options.world.jig_box, dtype=float)
-        below = np.eye(4)
-        below[2, 3] = -jb[2] / 2  # the planner's and the twin's stand-in box, under the jig pose
-        jigs = {f"jig {j.id}": (jb, j.pose.matrix() @ below) for j in self.cell.jigs}
+        jb = self.planner.options.world.jig_box  # the planner's and the twin's stand-in box
+        jigs = {f"jig {j.id}": (np.asarray(jb, dtype=float), jig_box_centre(j.pose, jb).matrix()) for j in self.cell.jigs}
         clashes = self.clearance().clashes(width, tool.tcp.matrix(), self._flange(robot).matrix(), present, jigs)
         if clashes:
             raise FingersCollide(robot, tool.id, part, clashes[0])

@@ -29,6 +29,7 @@ import numpy as np
 from abilities.sim.insertion import Insertion, Solid, simulate
 from abilities.sim.part_check import dh_fk_many, rotation_angle
 from abilities.sim.shells import box_solid
+from fcm.cell import jig_box_centre
 from fcm.pose import Pose
 
 if TYPE_CHECKING:
@@ -98,7 +99,7 @@ def final_approach_check(services: SimServices, robot: str, times: np.ndarray, p
         tolerances += [j.tolerance for j in joints]
     tol = geo.tolerance
     jb = services.options.jig_box
-    boxes = {f"jig {j.id}": box_solid((j.pose * Pose.translation(0, 0, -jb[2] / 2)).matrix(),
+    boxes = {f"jig {j.id}": box_solid(jig_box_centre(j.pose, jb).matrix(),
                                       (jb[0] - 2 * tol, jb[1] - 2 * tol, jb[2] - 2 * tol)) for j in ctx.cell.jigs}
     table = ctx.cell.table
     boxes["table"] = box_solid((table.pose * Pose.translation(0, 0, -table.size[2] / 2 - tol)).matrix(),

@@ -41,7 +41,7 @@ from abilities.motion_planner.kinematics import JOINT_NAMES
 from abilities.motion_planner.world import WorldOptions
 from abilities.sim import fingers, model_cache
 from fcm.cache import enabled as cache_enabled
-from fcm.cell import Cell, Tool
+from fcm.cell import Cell, Tool, jig_box_centre
 from fcm.design import Design
 from fcm.mesh import load_mesh, part_mesh
 from fcm.pose import Pose
@@ -372,7 +372,7 @@ def _scene_spec(cell: Cell, design: Design | None, design_file: Path | None, opt
         buried = j.pose.position[2] - jb[2] < top.position[2] - 1e-9
         height = j.pose.position[2] - top.position[2] + opts.jig_plate if buried else jb[2]
         centre = Pose(position=(j.pose.position[0], j.pose.position[1], top.position[2] + height / 2),
-                      quaternion=j.pose.quaternion) if buried else j.pose * Pose.translation(0, 0, -jb[2] / 2)
+                      quaternion=j.pose.quaternion) if buried else jig_box_centre(j.pose, jb)
         wb.add_geom(name=f"jig/{j.id}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[jb[0] / 2, jb[1] / 2, height / 2],
                     pos=list(centre.position), quat=list(centre.quaternion),
                     rgba=list(opts.assembly_jig_rgba if j.role == "assembly" else opts.jig_rgba))

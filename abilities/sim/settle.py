@@ -36,7 +36,7 @@ import networkx as nx
 import numpy as np
 import trimesh
 
-from fcm.cell import Cell
+from fcm.cell import Cell, jig_box_centre
 from fcm.design import Joint
 from fcm.pose import Pose
 
@@ -110,7 +110,7 @@ def settle(cell: Cell, parts: Mapping[str, Body], welds: list[tuple[str, str]], 
     t = cell.table
     _box_geom(wb, "table", (float(t.size[0]), float(t.size[1]), float(t.size[2])), t.pose * Pose.translation(0, 0, -t.size[2] / 2))
     for j in cell.jigs:
-        _box_geom(wb, f"jig/{j.id}", options.jig_box, j.pose * Pose.translation(0, 0, -options.jig_box[2] / 2))
+        _box_geom(wb, f"jig/{j.id}", options.jig_box, jig_box_centre(j.pose, options.jig_box))
         statics.append(f"jig/{j.id}")
     for pid in sorted(static):
         _part_geom(spec, wb, pid, parts[pid], parts[pid].pose, options)

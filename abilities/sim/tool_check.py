@@ -60,7 +60,7 @@ from abilities.sim.part_check import (
     segments,
     world_box,
 )
-from fcm.cell import Cell, Tool
+from fcm.cell import Cell, Tool, jig_box_centre
 from planning import finger_clearance
 from planning.sweep import overlap_depth
 
@@ -188,8 +188,7 @@ def static_obstacles(services: SimServices, t: float, grasp: Mapping[int, str] |
     jb = services.options.jig_box
     jig = _jig_solid(tuple(jb))
     for j in services.ctx.cell.jigs:
-        pose = j.pose.matrix() @ np.array([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, -jb[2] / 2], [0, 0, 0, 1.0]])
-        obstacles[f"jig {j.id}"] = _Obstacle(jig, jig.mesh, pose)
+        obstacles[f"jig {j.id}"] = _Obstacle(jig, jig.mesh, jig_box_centre(j.pose, jb).matrix())
     return obstacles
 
 

@@ -21,7 +21,7 @@ from abilities.sim.scene import screw_size
 from abilities.sim.settle import release_check
 from abilities.sim.tool_check import is_2f85
 from abilities.sim.twin import PartInstance, TwinState
-from fcm.cell import Tool
+from fcm.cell import Tool, jig_box_centre
 from fcm.pose import Pose
 
 if TYPE_CHECKING:
@@ -94,8 +94,8 @@ class ToolServices:
         parts = {pid: geo.solid(pid).mesh.copy().apply_transform(m) for pid, m in poses.items()}
         objects = {**finger_objects(opened, tool.tcp.matrix(), flange), **{pid: geo.solid(pid).at(m) for pid, m in poses.items()}}
         jb = self.options.jig_box
-        jigs = {j.id: trimesh.creation.box(extents=jb).apply_transform(
-            j.pose.matrix() @ Pose.translation(0, 0, -jb[2] / 2).matrix()) for j in self.ctx.cell.jigs}
+        jigs = {j.id: trimesh.creation.box(extents=jb).apply_transform(jig_box_centre(j.pose, jb).matrix())
+                for j in self.ctx.cell.jigs}
         hits = finger_hits(fingers, parts, part, jigs, objects)
         if hits:
             raise FingerCollision(tool.id, part, max(hits, key=lambda h: h.depth))
